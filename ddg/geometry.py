@@ -1,0 +1,432 @@
+"""Per-element geometry of triangle meshes (chapters "Triangle meshes" and "Normals
+and local averaging").
+
+Every function takes vertex positions ``V`` (n, 3) and either a face array ``F`` (m, 3)
+or a :class:`~ddg.Topology` built from it. Passing a ``Topology`` skips the connectivity
+work and its validation, which is what loops over changing positions should do.
+
+Quantities and where they live
+------------------------------
+=========================  ==========  ==================================================
+function                   lives on    units
+=========================  ==========  ==================================================
+``face_areas``             faces       length^2 (integrated)
+``face_normals``           faces       unit vectors
+``corner_angles``          corners     radians
+``corner_cotangents``      corners     dimensionless
+``edge_lengths``           edges       length
+``vertex_normals``         vertices    unit vectors
+``dihedral_angles``        edges       radians (exterior angle between face normals)
+``vertex_areas``           vertices    length^2 (integrated); they sum to the area
+=========================  ==========  ==================================================
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .errors import MeshError
+from .mesh import Topology, _listing, as_faces, as_vertices
+
+__all__ = [
+    "corner_angles",
+    "corner_cotangents",
+    "dihedral_angles",
+    "edge_lengths",
+    "face_areas",
+    "face_edge_lengths",
+    "face_edge_vectors",
+    "face_normals",
+    "surface_area",
+    "vertex_areas",
+    "vertex_normals",
+]
+
+_CHUNK = 16384  # faces per block: keeps temporaries in cache on large meshes
+
+
+def _mesh(V, F, need_topology: bool = False):
+    """Validate the cheap preconditions and return ``(V, F, topo)``.
+
+    ``topo`` is the given Topology, a new one when ``need_topology``, or ``None``.
+    """
+    if isinstance(F, Topology):
+        topo = F
+        V = as_vertices(V, topo.n_vertices)
+        return V, topo.F, topo
+    V = as_vertices(V)
+    F = as_faces(F, V.shape[0])
+    topo = Topology(F, V.shape[0]) if need_topology else None
+    return V, F, topo
+
+
+def _cross_parts(V, F, lo, hi):
+    """Edge vectors and the (unnormalized) face normal of faces ``lo:hi``."""
+    f = F[lo:hi]
+    p0 = V[f[:, 0]]
+    e1 = V[f[:, 1]] - p0
+    e2 = V[f[:, 2]] - p0
+    nx = e1[:, 1] * e2[:, 2] - e1[:, 2] * e2[:, 1]
+    ny = e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2]
+    nz = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+    return nx, ny, nz
+
+
+def _double_area_normals(V, F, want_normals: bool):
+    """``2 A_f`` and, optionally, the cross products ``(x_j - x_i) x (x_k - x_i)``."""
+    m = F.shape[0]
+    dbl = np.empty(m)
+    N = np.empty((m, 3)) if want_normals else None
+    for lo in range(0, m, _CHUNK):
+        hi = min(lo + _CHUNK, m)
+        nx, ny, nz = _cross_parts(V, F, lo, hi)
+        d = np.sqrt(nx * nx + ny * ny + nz * nz)
+        dbl[lo:hi] = d
+        if want_normals:
+            N[lo:hi, 0] = nx
+            N[lo:hi, 1] = ny
+            N[lo:hi, 2] = nz
+    return dbl, N
+
+
+def face_areas(V, F) -> np.ndarray:
+    r"""Area of every triangle.
+
+    Parameters
+    ----------
+    V : (n, 3) array_like
+    F : (m, 3) int array_like or Topology
+
+    Returns
+    -------
+    A : (m,) float array
+        :math:`A_f = \tfrac12 \lVert (x_j - x_i) \times (x_k - x_i) \rVert`, eq. (mesh-area).
+        Integrated quantity (units length²). Degenerate faces get 0.
+
+    Notes
+    -----
+    ``igl.doublearea`` returns ``2 A_f``.
+
+    Examples
+    --------
+    >>> import numpy as np, ddg
+    >>> V = np.array([[0., 0, 0], [1, 0, 0], [0, 1, 0]])
+    >>> ddg.face_areas(V, [[0, 1, 2]])
+    array([0.5])
+    """
+    V, F, _ = _mesh(V, F)
+    dbl, _ = _double_area_normals(V, F, False)
+    return 0.5 * dbl
+
+
+def surface_area(V, F) -> float:
+    """Total area ``sum_f A_f`` of the mesh (length²)."""
+    return float(face_areas(V, F).sum())
+
+
+def _zero_area_error(dbl, what: str):
+    bad = np.flatnonzero(dbl == 0)
+    return MeshError(f"{what} is undefined on zero-area faces {_listing(bad)}")
+
+
+def face_normals(V, F) -> np.ndarray:
+    r"""Unit normal of every triangle.
+
+    Parameters
+    ----------
+    V : (n, 3) array_like
+    F : (m, 3) int array_like or Topology
+
+    Returns
+    -------
+    N : (m, 3) float array
+        :math:`n_f = \frac{(x_j - x_i)\times(x_k - x_i)}{\lVert (x_j - x_i)\times(x_k - x_i)\rVert}`
+        for ``F[f] = (i, j, k)``, eq. (face-normal): the right-hand rule, so counter-clockwise
+        faces of a closed surface have outward normals.
+
+    Raises
+    ------
+    MeshError
+        On zero-area faces (named), where the normal is undefined.
+
+    Examples
+    --------
+    >>> import numpy as np, ddg
+    >>> V = np.array([[0., 0, 0], [1, 0, 0], [0, 1, 0]])
+    >>> ddg.face_normals(V, [[0, 1, 2]])
+    array([[0., 0., 1.]])
+    """
+    V, F, _ = _mesh(V, F)
+    dbl, N = _double_area_normals(V, F, True)
+    if not (dbl > 0).all():
+        raise _zero_area_error(dbl, "the face normal")
+    N /= dbl[:, None]
+    return N
+
+
+def face_edge_vectors(V, F) -> np.ndarray:
+    """Edge vectors of every face, opposite each corner.
+
+    Returns
+    -------
+    E : (m, 3, 3) float array
+        ``E[f, c] = x[F[f, (c+2)%3]] - x[F[f, (c+1)%3]]``: the halfedge opposite corner
+        ``c``, counter-clockwise, so ``E[f].sum(axis=0) == 0``.
+    """
+    V, F, _ = _mesh(V, F)
+    X = V[F]
+    return X[:, [2, 0, 1]] - X[:, [1, 2, 0]]
+
+
+def face_edge_lengths(V, F) -> np.ndarray:
+    """Length of the edge opposite each corner, shape ``(m, 3)``.
+
+    The intrinsic description of the mesh: every quantity of the chapter "Normals and
+    local averaging" except normals can be computed from these lengths alone.
+    """
+    E = face_edge_vectors(V, F)
+    return np.sqrt(np.einsum("fci,fci->fc", E, E))
+
+
+def edge_lengths(V, F) -> np.ndarray:
+    """Length of every unique edge, in the order of ``Topology.edges``, shape ``(n_e,)``."""
+    V, _, topo = _mesh(V, F, need_topology=True)
+    e = topo.edges
+    d = V[e[:, 1]] - V[e[:, 0]]
+    return np.sqrt(np.einsum("ei,ei->e", d, d))
+
+
+def _corner_dot_cross(V, F):
+    """Per corner: the dot product and the norm of the cross product of its two edges."""
+    X = V[F]
+    # edges leaving corner c towards the two other corners
+    a = X[:, [1, 2, 0]] - X
+    b = X[:, [2, 0, 1]] - X
+    dot = np.einsum("fci,fci->fc", a, b)
+    cr = np.cross(a, b)
+    crn = np.sqrt(np.einsum("fci,fci->fc", cr, cr))
+    return dot, crn
+
+
+def corner_angles(V, F) -> np.ndarray:
+    r"""Interior angle at every corner.
+
+    Returns
+    -------
+    theta : (m, 3) float array
+        ``theta[f, c]`` is the angle of face ``f`` at vertex ``F[f, c]``, in radians,
+        computed as :math:`\operatorname{atan2}(\lVert a\times b\rVert, a\cdot b)` (accurate
+        for needles and caps alike). The three angles of a face sum to :math:`\pi`.
+
+    Examples
+    --------
+    >>> import numpy as np, ddg
+    >>> V = np.array([[0., 0, 0], [1, 0, 0], [0, 1, 0]])
+    >>> np.degrees(ddg.corner_angles(V, [[0, 1, 2]])).round(6)
+    array([[90., 45., 45.]])
+    """
+    V, F, _ = _mesh(V, F)
+    dot, crn = _corner_dot_cross(V, F)
+    return np.arctan2(crn, dot)
+
+
+def corner_cotangents(V, F) -> np.ndarray:
+    r"""Cotangent of the angle at every corner, shape ``(m, 3)``.
+
+    :math:`\cot\theta = \frac{a\cdot b}{\lVert a \times b\rVert}` for the two edges
+    ``a, b`` leaving the corner; the cotan weight of the edge opposite corner ``c`` is
+    built from ``cot[f, c]``. Negative at obtuse corners.
+
+    Raises
+    ------
+    MeshError
+        On zero-area faces (named), where the cotangent is infinite.
+    """
+    V, F, _ = _mesh(V, F)
+    dot, crn = _corner_dot_cross(V, F)
+    if not (crn > 0).all():
+        raise _zero_area_error(crn.min(axis=1), "the corner cotangent")
+    return dot / crn
+
+
+_WEIGHTINGS = ("uniform", "area", "angle")
+
+
+def vertex_normals(V, F, weighting: str = "angle") -> np.ndarray:
+    r"""Unit vertex normals as weighted averages of the incident face normals.
+
+    Parameters
+    ----------
+    V : (n, 3) array_like
+    F : (m, 3) int array_like or Topology
+    weighting : {"uniform", "area", "angle"}
+        The weight :math:`\alpha_T` of lecture 000, eq. (vertex-normal):
+        ``"uniform"`` :math:`\alpha_T = 1`, ``"area"`` :math:`\alpha_T = |T|`,
+        ``"angle"`` :math:`\alpha_T = \theta_T` (the angle of ``T`` at the vertex).
+
+    Returns
+    -------
+    N : (n, 3) float array
+        :math:`n(v) = \sum_{T\ni v} \alpha_T n(T) / \lVert \sum_{T \ni v} \alpha_T n(T)\rVert`.
+
+    Raises
+    ------
+    MeshError
+        If a face has zero area, or the weighted sum vanishes at a vertex (both named).
+
+    Notes
+    -----
+    ``igl.per_vertex_normals`` uses area weights by default; trimesh's vertex normals are
+    angle-weighted. Angle weights depend only on the surface, not on how a flat region
+    around the vertex is split into triangles (shown in the chapter).
+    """
+    if weighting not in _WEIGHTINGS:
+        raise ValueError(f"weighting must be one of {_WEIGHTINGS}, got {weighting!r}")
+    V, F, _ = _mesh(V, F)
+    n = V.shape[0]
+    dbl, Nf = _double_area_normals(V, F, True)
+    if not (dbl > 0).all():
+        raise _zero_area_error(dbl, "the vertex normal")
+    if weighting == "area":
+        W = Nf * 0.5  # |T| n_T = cross / 2
+        w_corner = None
+    else:
+        Nf /= dbl[:, None]
+        W = Nf
+        w_corner = corner_angles(V, F) if weighting == "angle" else None
+    out = np.empty((n, 3))
+    idx = F.reshape(-1)
+    for d in range(3):
+        if w_corner is None:
+            vals = np.repeat(W[:, d], 3)
+        else:
+            vals = (w_corner * W[:, d:d + 1]).reshape(-1)
+        out[:, d] = np.bincount(idx, weights=vals, minlength=n)
+    norm = np.sqrt(np.einsum("vi,vi->v", out, out))
+    if not (norm > 0).all():
+        bad = np.flatnonzero(norm == 0)
+        raise MeshError(f"the {weighting}-weighted vertex normal vanishes at vertices {_listing(bad)}")
+    out /= norm[:, None]
+    return out
+
+
+def dihedral_angles(V, F, signed: bool = False) -> np.ndarray:
+    r"""Dihedral (bending) angle at every edge: the angle between the two face normals.
+
+    Parameters
+    ----------
+    V : (n, 3) array_like
+    F : (m, 3) int array_like or Topology
+    signed : bool
+        If False, :math:`\varphi_e = \angle(n_0, n_1) \in [0, \pi]` (lecture 000,
+        :math:`\arccos(n_A\cdot n_B)`). If True, :math:`\varphi_e \in (-\pi, \pi]` with the
+        sign of :math:`(n_0 \times n_1)\cdot(x_j - x_i)`: positive on a ridge (convex
+        edge), negative in a ravine (concave edge), eq. (signed-dihedral).
+
+    Returns
+    -------
+    phi : (n_e,) float array
+        In the order of ``Topology.edges``; ``n_0`` is the normal of ``edge_faces[e, 0]``
+        (which traverses ``i -> j``). Zero on boundary edges (no second face: nothing
+        bends there; mask them with ``Topology.is_boundary_edge``). 0 means flat; the
+        interior angle between the two triangles is :math:`\pi - \varphi_e`.
+
+    Notes
+    -----
+    Computed as :math:`\operatorname{atan2}(\lVert n_0\times n_1\rVert, n_0\cdot n_1)`, which
+    keeps full accuracy for nearly flat edges where ``arccos`` loses half the digits.
+
+    Examples
+    --------
+    >>> import numpy as np, ddg
+    >>> V, F = ddg.tetrahedron()
+    >>> np.degrees(ddg.dihedral_angles(V, F, signed=True)).round(4)  # convex: all positive
+    array([109.4712, 109.4712, 109.4712, 109.4712, 109.4712, 109.4712])
+    """
+    V, F, topo = _mesh(V, F, need_topology=True)
+    N = face_normals(V, topo)
+    ef = topo.edge_faces
+    inner = topo.interior_edges
+    n0 = N[ef[inner, 0]]
+    n1 = N[ef[inner, 1]]
+    c = np.cross(n0, n1)
+    s = np.sqrt(np.einsum("ei,ei->e", c, c))
+    phi_in = np.arctan2(s, np.einsum("ei,ei->e", n0, n1))
+    if signed:
+        e = topo.edges[inner]
+        sign = np.einsum("ei,ei->e", c, V[e[:, 1]] - V[e[:, 0]])
+        phi_in = np.where(sign < 0, -phi_in, phi_in)
+    phi = np.zeros(topo.n_edges)
+    phi[inner] = phi_in
+    return phi
+
+
+_AREA_KINDS = ("barycentric", "voronoi", "mixed")
+
+
+def vertex_areas(V, F, kind: str = "mixed") -> np.ndarray:
+    r"""Area of the local averaging region of every vertex.
+
+    Parameters
+    ----------
+    V : (n, 3) array_like
+    F : (m, 3) int array_like or Topology
+    kind : {"barycentric", "voronoi", "mixed"}
+        ``"barycentric"``: a third of each incident triangle (cell through edge midpoints
+        and barycentres). ``"voronoi"``: the circumcentric cell through edge midpoints and
+        circumcentres, per triangle
+        :math:`\tfrac18(\lVert x_i - x_k\rVert^2\cot\theta_j + \lVert x_i - x_j\rVert^2\cot\theta_k)`,
+        eq. (voronoi-area); its part in an obtuse triangle can be negative. ``"mixed"``:
+        Meyer et al.'s cell, the lecture's pseudo-code: the Voronoi part in non-obtuse
+        triangles, ``A_T/2`` at an obtuse corner and ``A_T/4`` at the two others.
+
+    Returns
+    -------
+    A : (n,) float array
+        Integrated (length²). For every kind :math:`\sum_i A_i = \sum_T A_T`.
+
+    Raises
+    ------
+    MeshError
+        On zero-area faces (named) for ``"voronoi"`` and ``"mixed"``.
+
+    Notes
+    -----
+    ``igl.massmatrix(V, F, igl.MASSMATRIX_TYPE_VORONOI)`` is the mixed area, and
+    ``MASSMATRIX_TYPE_BARYCENTRIC`` the barycentric one.
+
+    Examples
+    --------
+    >>> import numpy as np, ddg
+    >>> V = np.array([[0., 0, 0], [1, 0, 0], [0, 1, 0]])
+    >>> ddg.vertex_areas(V, [[0, 1, 2]], kind="mixed")
+    array([0.25 , 0.125, 0.125])
+    """
+    if kind not in _AREA_KINDS:
+        raise ValueError(f"kind must be one of {_AREA_KINDS}, got {kind!r}")
+    V, F, _ = _mesh(V, F)
+    n = V.shape[0]
+    idx = F.reshape(-1)
+    if kind == "barycentric":
+        A = face_areas(V, F)
+        return np.bincount(idx, weights=np.repeat(A / 3.0, 3), minlength=n)
+    X = V[F]
+    # squared length of the edge opposite each corner and the corner cotangents
+    E = X[:, [2, 0, 1]] - X[:, [1, 2, 0]]
+    l2 = np.einsum("fci,fci->fc", E, E)
+    dot, crn = _corner_dot_cross(V, F)
+    if not (crn > 0).all():
+        raise _zero_area_error(crn.min(axis=1), "the Voronoi area")
+    cot = dot / crn
+    # corner c gets 1/8 (l2[c+1] cot[c+1] + l2[c+2] cot[c+2]):
+    # the edges at corner c are opposite corners c+1 and c+2
+    lc = l2 * cot
+    vor = 0.125 * (lc[:, [1, 2, 0]] + lc[:, [2, 0, 1]])
+    if kind == "voronoi":
+        return np.bincount(idx, weights=vor.reshape(-1), minlength=n)
+    A = 0.5 * crn[:, 0]
+    obtuse_corner = dot < 0  # angle > pi/2 at that corner
+    obtuse_face = obtuse_corner.any(axis=1)
+    mixed = np.where(obtuse_face[:, None],
+                     np.where(obtuse_corner, 0.5, 0.25) * A[:, None], vor)
+    return np.bincount(idx, weights=mixed.reshape(-1), minlength=n)
