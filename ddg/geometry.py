@@ -23,6 +23,9 @@ function                   lives on    units
 
 from __future__ import annotations
 
+import os
+from concurrent.futures import ThreadPoolExecutor
+
 import numpy as np
 
 from .errors import MeshError
@@ -60,33 +63,111 @@ def _mesh(V, F, need_topology: bool = False):
     return V, F, topo
 
 
-def _cross_parts(V, F, lo, hi):
-    """Edge vectors and the (unnormalized) face normal of faces ``lo:hi``."""
-    f = F[lo:hi]
-    p0 = V[f[:, 0]]
-    e1 = V[f[:, 1]] - p0
-    e2 = V[f[:, 2]] - p0
-    nx = e1[:, 1] * e2[:, 2] - e1[:, 2] * e2[:, 1]
-    ny = e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2]
-    nz = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
-    return nx, ny, nz
+def _threads() -> int:
+    """Worker threads for per-face kernels: ``DDG_NUM_THREADS`` or the number of cores."""
+    env = os.environ.get("DDG_NUM_THREADS")
+    if env:
+        return max(1, int(env))
+    return max(1, min(os.cpu_count() or 1, 8))
 
 
-def _double_area_normals(V, F, want_normals: bool):
-    """``2 A_f`` and, optionally, the cross products ``(x_j - x_i) x (x_k - x_i)``."""
+_POOL: ThreadPoolExecutor | None = None
+
+
+def _run_blocks(kernel, m: int) -> None:
+    """Call ``kernel(lo, hi)`` on blocks of ``_CHUNK`` faces, on threads for large meshes.
+
+    NumPy releases the GIL inside ``take`` and arithmetic ufuncs, so blocks of a large
+    mesh run in parallel; each block writes its own rows of preallocated outputs.
+    """
+    global _POOL
+    blocks = [(lo, min(lo + _CHUNK, m)) for lo in range(0, m, _CHUNK)]
+    workers = _threads()
+    if workers == 1 or len(blocks) < 4:
+        for lo, hi in blocks:
+            kernel(lo, hi)
+        return
+    if _POOL is None or _POOL._max_workers != workers:
+        _POOL = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="ddg")
+    for fut in [_POOL.submit(kernel, lo, hi) for lo, hi in blocks]:
+        fut.result()
+
+
+def _face_quantities(V, F, *, cross=False, dots=False, sqlen=False):
+    """Per-face ``2 A_f`` and, on request, the cross product, corner dots, squared lengths.
+
+    One pass over the faces in blocks of ``_CHUNK``; coordinates are gathered from the
+    transposed positions with 1-D ``take`` (several times faster than row indexing).
+
+    Returns a dict with ``"dbl"`` (m,) = ``2 A_f`` and, as requested, ``"cross"``
+    (m, 3) = :math:`(x_j - x_i) \times (x_k - x_i)`, ``"dots"`` (m, 3) = the dot product
+    of the two edges leaving each corner, ``"sqlen"`` (m, 3) = squared length of the edge
+    opposite each corner.
+    """
     m = F.shape[0]
-    dbl = np.empty(m)
-    N = np.empty((m, 3)) if want_normals else None
-    for lo in range(0, m, _CHUNK):
-        hi = min(lo + _CHUNK, m)
-        nx, ny, nz = _cross_parts(V, F, lo, hi)
-        d = np.sqrt(nx * nx + ny * ny + nz * nz)
-        dbl[lo:hi] = d
-        if want_normals:
-            N[lo:hi, 0] = nx
-            N[lo:hi, 1] = ny
-            N[lo:hi, 2] = nz
-    return dbl, N
+    Vt = np.ascontiguousarray(V.T)
+    out = {"dbl": np.empty(m)}
+    if cross:
+        out["cross"] = np.empty((m, 3))
+    if dots:
+        out["dots"] = np.empty((m, 3))
+    if sqlen:
+        out["sqlen"] = np.empty((m, 3))
+    need_e0 = dots or sqlen
+
+    def kernel(lo, hi):
+        f = F[lo:hi]
+        i, j, k = f[:, 0], f[:, 1], f[:, 2]
+        # edges opposite each corner: e0 = x_k - x_j, e1 = x_k - x_i (= -e_1), e2 = x_j - x_i
+        a, b, e0 = [], [], []
+        for d in range(3):
+            c = Vt[d]
+            xi, xj, xk = c.take(i), c.take(j), c.take(k)
+            if need_e0:
+                e0.append(xk - xj)
+            xj -= xi
+            xk -= xi
+            a.append(xj)  # x_j - x_i
+            b.append(xk)  # x_k - x_i
+        ax, ay, az = a
+        bx, by, bz = b
+        nx = ay * bz
+        nx -= az * by
+        ny = az * bx
+        ny -= ax * bz
+        nz = ax * by
+        nz -= ay * bx
+        if cross:
+            C = out["cross"]
+            C[lo:hi, 0], C[lo:hi, 1], C[lo:hi, 2] = nx, ny, nz
+        nx *= nx
+        ny *= ny
+        nz *= nz
+        nx += ny
+        nx += nz
+        np.sqrt(nx, out=out["dbl"][lo:hi])
+        if need_e0:
+            ab = ax * bx + ay * by + az * bz            # corner i: (x_j - x_i).(x_k - x_i)
+            a0 = ax * e0[0] + ay * e0[1] + az * e0[2]    # (x_j - x_i).(x_k - x_j)
+            b0 = bx * e0[0] + by * e0[1] + bz * e0[2]    # (x_k - x_i).(x_k - x_j)
+            if dots:
+                D = out["dots"]
+                D[lo:hi, 0] = ab
+                D[lo:hi, 1] = -a0   # corner j: (x_k - x_j).(x_i - x_j)
+                D[lo:hi, 2] = b0    # corner k: (x_i - x_k).(x_j - x_k)
+            if sqlen:
+                L = out["sqlen"]
+                L[lo:hi, 0] = e0[0] * e0[0] + e0[1] * e0[1] + e0[2] * e0[2]
+                L[lo:hi, 1] = bx * bx + by * by + bz * bz
+                L[lo:hi, 2] = ax * ax + ay * ay + az * az
+
+    _run_blocks(kernel, m)
+    return out
+
+
+def _scatter_corners(F, W, n):
+    """``out[v] = sum of W[f, c] over corners (f, c) with F[f, c] == v``, shape (n,)."""
+    return np.bincount(F.reshape(-1), weights=W.reshape(-1), minlength=n)
 
 
 def face_areas(V, F) -> np.ndarray:
@@ -115,8 +196,9 @@ def face_areas(V, F) -> np.ndarray:
     array([0.5])
     """
     V, F, _ = _mesh(V, F)
-    dbl, _ = _double_area_normals(V, F, False)
-    return 0.5 * dbl
+    A = _face_quantities(V, F)["dbl"]
+    A *= 0.5
+    return A
 
 
 def surface_area(V, F) -> float:
@@ -157,7 +239,8 @@ def face_normals(V, F) -> np.ndarray:
     array([[0., 0., 1.]])
     """
     V, F, _ = _mesh(V, F)
-    dbl, N = _double_area_normals(V, F, True)
+    q = _face_quantities(V, F, cross=True)
+    dbl, N = q["dbl"], q["cross"]
     if not (dbl > 0).all():
         raise _zero_area_error(dbl, "the face normal")
     N /= dbl[:, None]
@@ -196,18 +279,6 @@ def edge_lengths(V, F) -> np.ndarray:
     return np.sqrt(np.einsum("ei,ei->e", d, d))
 
 
-def _corner_dot_cross(V, F):
-    """Per corner: the dot product and the norm of the cross product of its two edges."""
-    X = V[F]
-    # edges leaving corner c towards the two other corners
-    a = X[:, [1, 2, 0]] - X
-    b = X[:, [2, 0, 1]] - X
-    dot = np.einsum("fci,fci->fc", a, b)
-    cr = np.cross(a, b)
-    crn = np.sqrt(np.einsum("fci,fci->fc", cr, cr))
-    return dot, crn
-
-
 def corner_angles(V, F) -> np.ndarray:
     r"""Interior angle at every corner.
 
@@ -226,8 +297,9 @@ def corner_angles(V, F) -> np.ndarray:
     array([[90., 45., 45.]])
     """
     V, F, _ = _mesh(V, F)
-    dot, crn = _corner_dot_cross(V, F)
-    return np.arctan2(crn, dot)
+    q = _face_quantities(V, F, dots=True)
+    # |a x b| is twice the face area at each of the three corners
+    return np.arctan2(q["dbl"][:, None], q["dots"])
 
 
 def corner_cotangents(V, F) -> np.ndarray:
@@ -243,10 +315,12 @@ def corner_cotangents(V, F) -> np.ndarray:
         On zero-area faces (named), where the cotangent is infinite.
     """
     V, F, _ = _mesh(V, F)
-    dot, crn = _corner_dot_cross(V, F)
-    if not (crn > 0).all():
-        raise _zero_area_error(crn.min(axis=1), "the corner cotangent")
-    return dot / crn
+    q = _face_quantities(V, F, dots=True)
+    if not (q["dbl"] > 0).all():
+        raise _zero_area_error(q["dbl"], "the corner cotangent")
+    cot = q["dots"]
+    cot /= q["dbl"][:, None]
+    return cot
 
 
 _WEIGHTINGS = ("uniform", "area", "angle")
@@ -284,24 +358,21 @@ def vertex_normals(V, F, weighting: str = "angle") -> np.ndarray:
         raise ValueError(f"weighting must be one of {_WEIGHTINGS}, got {weighting!r}")
     V, F, _ = _mesh(V, F)
     n = V.shape[0]
-    dbl, Nf = _double_area_normals(V, F, True)
+    q = _face_quantities(V, F, cross=True, dots=(weighting == "angle"))
+    dbl, C = q["dbl"], q["cross"]
     if not (dbl > 0).all():
         raise _zero_area_error(dbl, "the vertex normal")
-    if weighting == "area":
-        W = Nf * 0.5  # |T| n_T = cross / 2
-        w_corner = None
-    else:
-        Nf /= dbl[:, None]
-        W = Nf
-        w_corner = corner_angles(V, F) if weighting == "angle" else None
+    if weighting != "area":  # the cross product already carries the weight 2|T|
+        C /= dbl[:, None]
     out = np.empty((n, 3))
-    idx = F.reshape(-1)
-    for d in range(3):
-        if w_corner is None:
-            vals = np.repeat(W[:, d], 3)
-        else:
-            vals = (w_corner * W[:, d:d + 1]).reshape(-1)
-        out[:, d] = np.bincount(idx, weights=vals, minlength=n)
+    if weighting == "angle":
+        theta = np.arctan2(dbl[:, None], q["dots"])
+        for d in range(3):
+            out[:, d] = _scatter_corners(F, theta * C[:, d:d + 1], n)
+    else:
+        flat = F.reshape(-1)
+        for d in range(3):
+            out[:, d] = np.bincount(flat, weights=np.repeat(C[:, d], 3), minlength=n)
     norm = np.sqrt(np.einsum("vi,vi->v", out, out))
     if not (norm > 0).all():
         bad = np.flatnonzero(norm == 0)
@@ -406,27 +477,22 @@ def vertex_areas(V, F, kind: str = "mixed") -> np.ndarray:
         raise ValueError(f"kind must be one of {_AREA_KINDS}, got {kind!r}")
     V, F, _ = _mesh(V, F)
     n = V.shape[0]
-    idx = F.reshape(-1)
     if kind == "barycentric":
-        A = face_areas(V, F)
-        return np.bincount(idx, weights=np.repeat(A / 3.0, 3), minlength=n)
-    X = V[F]
-    # squared length of the edge opposite each corner and the corner cotangents
-    E = X[:, [2, 0, 1]] - X[:, [1, 2, 0]]
-    l2 = np.einsum("fci,fci->fc", E, E)
-    dot, crn = _corner_dot_cross(V, F)
-    if not (crn > 0).all():
-        raise _zero_area_error(crn.min(axis=1), "the Voronoi area")
-    cot = dot / crn
-    # corner c gets 1/8 (l2[c+1] cot[c+1] + l2[c+2] cot[c+2]):
-    # the edges at corner c are opposite corners c+1 and c+2
-    lc = l2 * cot
-    vor = 0.125 * (lc[:, [1, 2, 0]] + lc[:, [2, 0, 1]])
-    if kind == "voronoi":
-        return np.bincount(idx, weights=vor.reshape(-1), minlength=n)
-    A = 0.5 * crn[:, 0]
-    obtuse_corner = dot < 0  # angle > pi/2 at that corner
-    obtuse_face = obtuse_corner.any(axis=1)
-    mixed = np.where(obtuse_face[:, None],
-                     np.where(obtuse_corner, 0.5, 0.25) * A[:, None], vor)
-    return np.bincount(idx, weights=mixed.reshape(-1), minlength=n)
+        A = _face_quantities(V, F)["dbl"]
+        A *= 1.0 / 6.0
+        return np.bincount(F.reshape(-1), weights=np.repeat(A, 3), minlength=n)
+    q = _face_quantities(V, F, dots=True, sqlen=True)
+    dbl, dot, l2 = q["dbl"], q["dots"], q["sqlen"]
+    if not (dbl > 0).all():
+        raise _zero_area_error(dbl, "the Voronoi area")
+    # cot at corner c is dot_c / (2A); corner c gets 1/8 (l2[c+1] cot[c+1] + l2[c+2] cot[c+2])
+    lc = l2 * dot
+    lc /= (8.0 * dbl)[:, None]
+    vor = lc[:, [1, 2, 0]] + lc[:, [2, 0, 1]]
+    if kind == "mixed":
+        obtuse_corner = dot < 0  # angle > pi/2 at that corner
+        obtuse_face = obtuse_corner.any(axis=1)
+        if obtuse_face.any():
+            qa = 0.125 * dbl[obtuse_face, None]  # A_T / 4
+            vor[obtuse_face] = np.where(obtuse_corner[obtuse_face], 2.0 * qa, qa)
+    return _scatter_corners(F, vor, n)

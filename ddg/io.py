@@ -192,8 +192,9 @@ def load_mesh(path, *, merge: bool = False, merge_tol: float = 0.0,
 def save_mesh(path, V, F, *, file_type: str | None = None) -> None:
     """Write a triangle mesh to OBJ, PLY, OFF or STL.
 
-    Positions are written exactly: OBJ and OFF with 17 significant digits (round trip
-    to the same float64), PLY as binary float64. STL stores float32 triangle soup: it
+    Positions are written exactly: OBJ and OFF as text with 17 significant digits
+    (``%.17g``, which reads back as the same float64), PLY as binary little-endian
+    float64 with int32 indices. STL (written by trimesh) stores float32 triangle soup: it
     keeps positions only to float32 and loses the shared vertices (read it back with
     ``merge=True``).
 
@@ -211,26 +212,34 @@ def save_mesh(path, V, F, *, file_type: str | None = None) -> None:
     ft = _file_type(path, file_type)
     V = as_vertices(V)
     F = as_faces(F, len(V))
-    mesh = trimesh.Trimesh(V, F, process=False)
     if ft == "obj":
-        from trimesh.exchange.obj import export_obj
-
-        data = export_obj(mesh, include_normals=False, include_color=False,
-                          include_texture=False, digits=17, header=None)
         with open(path, "w") as fh:
-            fh.write(data)
+            fh.write("# written by ddg\n")
+            np.savetxt(fh, V, fmt="v %.17g %.17g %.17g")
+            np.savetxt(fh, F + 1, fmt="f %d %d %d")
     elif ft == "off":
-        from trimesh.exchange.off import export_off
-
         with open(path, "w") as fh:
-            fh.write(export_off(mesh, digits=17))
+            fh.write(f"OFF\n{len(V)} {len(F)} 0\n")
+            np.savetxt(fh, V, fmt="%.17g %.17g %.17g")
+            np.savetxt(fh, F, fmt="3 %d %d %d")
     elif ft == "ply":
-        from trimesh.exchange.ply import export_ply
-
+        if F.max() >= 2**31:
+            raise MeshError("PLY output stores int32 vertex indices")
+        header = (
+            "ply\nformat binary_little_endian 1.0\ncomment written by ddg\n"
+            f"element vertex {len(V)}\nproperty double x\nproperty double y\nproperty double z\n"
+            f"element face {len(F)}\nproperty list uchar int vertex_indices\nend_header\n"
+        )
+        faces = np.empty(len(F), dtype=[("n", "u1"), ("idx", "<i4", (3,))])
+        faces["n"] = 3
+        faces["idx"] = F
         with open(path, "wb") as fh:
-            fh.write(export_ply(mesh, encoding="binary", include_attributes=False))
+            fh.write(header.encode("ascii"))
+            fh.write(V.astype("<f8").tobytes())
+            fh.write(faces.tobytes())
     else:
         from trimesh.exchange.stl import export_stl
 
+        mesh = trimesh.Trimesh(V, F, process=False)
         with open(path, "wb") as fh:
             fh.write(export_stl(mesh))

@@ -126,67 +126,79 @@ def as_faces(F, n_vertices: int | None = None) -> np.ndarray:
 
 def _halfedge_keys(F: np.ndarray):
     """Origins and tips of the 3m halfedges ``h = 3 f + c`` (opposite corner c)."""
-    origin = F[:, [1, 2, 0]].reshape(-1)
-    tip = F[:, [2, 0, 1]].reshape(-1)
+    origin = np.empty(F.size, dtype=np.int64)
+    tip = np.empty(F.size, dtype=np.int64)
+    origin[0::3], origin[1::3], origin[2::3] = F[:, 1], F[:, 2], F[:, 0]
+    tip[0::3], tip[1::3], tip[2::3] = F[:, 2], F[:, 0], F[:, 1]
     return origin, tip
 
 
 def _group_halfedges(F: np.ndarray, n: int):
     """Group the halfedges by undirected edge.
 
-    Returns the sort order of the halfedges by undirected key, the edge id of every
-    halfedge, the number of edges and, per edge, the first position in the sorted order
-    and the number of halfedges on it.
+    Returns origins and tips of the halfedges, the halfedges sorted by undirected key
+    ``(min, max)`` (ties in halfedge order), the edge id of every halfedge, and per edge
+    the first position in the sorted order and the number of halfedges on it.
     """
     origin, tip = _halfedge_keys(F)
-    lo = np.minimum(origin, tip)
-    hi = np.maximum(origin, tip)
-    key = lo * n + hi
-    order = np.argsort(key, kind="stable")
-    skey = key[order]
-    first = np.empty(skey.shape, dtype=bool)
+    n_h = origin.size
+    key = np.minimum(origin, tip)
+    key *= n
+    key += np.maximum(origin, tip)
+    bits = max(int(n_h - 1).bit_length(), 1)
+    if n > 0 and (n * n) << bits < 2**63:
+        # pack the halfedge index into the low bits of the key: a plain (SIMD) sort
+        # instead of an argsort, and shifts instead of divisions to unpack
+        key <<= bits
+        key |= np.arange(n_h)
+        key.sort()
+        order = key & ((1 << bits) - 1)
+        key >>= bits
+        skey = key
+    else:  # pragma: no cover - meshes beyond ~2e6 vertices
+        order = np.argsort(key, kind="stable")
+        skey = key[order]
+    first = np.empty(n_h, dtype=bool)
     first[0] = True
     np.not_equal(skey[1:], skey[:-1], out=first[1:])
     starts = np.flatnonzero(first)
-    counts = np.diff(np.append(starts, skey.size))
+    counts = np.diff(np.append(starts, n_h))
     edge_of_sorted = np.cumsum(first) - 1
-    he_edge = np.empty_like(edge_of_sorted)
+    he_edge = np.empty(n_h, dtype=np.int64)
     he_edge[order] = edge_of_sorted
     return origin, tip, order, he_edge, starts, counts
 
 
-def _vertex_fans(n: int, F: np.ndarray, he_twin: np.ndarray, start: np.ndarray):
+def _vertex_fans(n: int, deg: np.ndarray, he_twin: np.ndarray, start: np.ndarray):
     """Walk the fan of every vertex counter-clockwise from ``start``.
 
     The ccw successor of an outgoing halfedge ``h`` of vertex ``v`` is ``twin(prev(h))``.
-    Returns per vertex the outgoing halfedges in fan order, in CSR form, and the number
-    of halfedges reached.
+    Returns the CSR pointer (by vertex degree), the outgoing halfedges in fan order, the
+    number of halfedges each walk reached; ``deg`` are the vertex degrees (incident faces).
     """
-    m = F.shape[0]
-    deg = np.bincount(F.reshape(-1), minlength=n)
+    ptr = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(deg, out=ptr[1:])
+    ring_he = np.full(ptr[-1], -1, dtype=np.int64)
+    reached = np.zeros(n, dtype=np.int64)
+    # succ[h] = twin(prev(h)); prev(3f) = 3f + 2, prev(3f + 1) = 3f, prev(3f + 2) = 3f + 1
+    succ = np.empty_like(he_twin)
+    succ[0::3], succ[1::3], succ[2::3] = he_twin[2::3], he_twin[0::3], he_twin[1::3]
     active = np.flatnonzero(start >= 0)
+    slot = ptr[active]
     cur = start[active]
-    steps_v, steps_h, steps_k = [], [], []
+    first = cur
     k = 0
     limit = int(deg.max()) if deg.size else 0
-    while active.size and k <= limit:
-        steps_v.append(active)
-        steps_h.append(cur)
-        steps_k.append(np.full(active.size, k, dtype=np.int64))
-        prev = cur - cur % 3 + (cur % 3 + 2) % 3
-        nxt = he_twin[prev]
-        keep = (nxt >= 0) & (nxt != start[active])
-        active = active[keep]
-        cur = nxt[keep]
+    while active.size and k < limit:
+        ring_he[slot + k] = cur
+        cur = succ[cur]
+        keep = (cur >= 0) & (cur != first)
+        if not keep.all():
+            reached[active[~keep]] = k + 1
+            active, slot, cur, first = active[keep], slot[keep], cur[keep], first[keep]
         k += 1
-    v = np.concatenate(steps_v) if steps_v else np.empty(0, np.int64)
-    h = np.concatenate(steps_h) if steps_h else np.empty(0, np.int64)
-    kk = np.concatenate(steps_k) if steps_k else np.empty(0, np.int64)
-    order = np.lexsort((kk, v))
-    reached = np.bincount(v, minlength=n)
-    ptr = np.zeros(n + 1, dtype=np.int64)
-    np.cumsum(reached, out=ptr[1:])
-    return ptr, h[order], reached, deg, m
+    reached[active] = k
+    return ptr, ring_he, reached
 
 
 @dataclass(frozen=True)
@@ -509,7 +521,7 @@ class Topology:
     __slots__ = (
         "F", "n_vertices", "n_edges", "n_faces", "edges", "face_edges", "edge_faces",
         "edge_flaps", "edge_flap_corners", "is_boundary_edge", "halfedge_origin",
-        "halfedge_next", "halfedge_twin", "halfedge_face", "halfedge_edge",
+        "halfedge_twin", "halfedge_edge",
         "vertex_halfedge", "_ring_ptr", "_ring_he", "_frozen", "_cache",
     )
 
@@ -523,45 +535,59 @@ class Topology:
         origin, tip, order, he_edge, starts, counts = _group_halfedges(F, n)
         n_e = starts.size
         first_he = order[starts]
-        lo = np.minimum(origin[first_he], tip[first_he])
-        hi = np.maximum(origin[first_he], tip[first_he])
-        edges = np.stack([lo, hi], axis=1)
-        if (counts > 2).any():
+        o1, t1 = origin[first_he], tip[first_he]
+        edges = np.empty((n_e, 2), dtype=np.int64)
+        np.minimum(o1, t1, out=edges[:, 0])
+        np.maximum(o1, t1, out=edges[:, 1])
+        if counts.max() > 2:
             raise MeshError(f"non-manifold edges (more than two faces) at vertices {_listing(edges[counts > 2])}")
-        # halfedge running lo -> hi goes to column 0, hi -> lo to column 1
-        edge_he = np.full((n_e, 2), -1, dtype=np.int64)
-        forward = origin < tip
-        col = np.where(forward, 0, 1)
-        h_all = np.arange(3 * m)
-        if np.bincount(he_edge * 2 + col, minlength=2 * n_e).max() > 1:
-            clash = np.bincount(he_edge * 2 + col, minlength=2 * n_e).reshape(n_e, 2).max(axis=1) > 1
+        # pairs of halfedges on interior edges; column 0 runs lo -> hi, column 1 hi -> lo
+        two = counts == 2
+        ha = first_he[two]
+        hb = order[starts[two] + 1]
+        fwd = origin < tip
+        a_fwd = fwd[ha]
+        same = a_fwd == fwd[hb]
+        if same.any():
             raise MeshError(
-                f"inconsistently oriented faces across edges {_listing(edges[clash])} "
+                f"inconsistently oriented faces across edges {_listing(edges[two][same])} "
                 "(two faces traverse each of them in the same direction)"
             )
-        edge_he[he_edge, col] = h_all
         twin = np.full(3 * m, -1, dtype=np.int64)
-        both = (edge_he >= 0).all(axis=1)
-        twin[edge_he[both, 0]] = edge_he[both, 1]
-        twin[edge_he[both, 1]] = edge_he[both, 0]
-        used = np.zeros(n, dtype=bool)
-        used[F.reshape(-1)] = True
-        if not used.all():
-            raise MeshError(f"unreferenced vertices: {_listing(np.flatnonzero(~used))}")
+        twin[ha] = hb
+        twin[hb] = ha
+        edge_he = np.full((n_e, 2), -1, dtype=np.int64)
+        edge_he[two, 0] = np.where(a_fwd, ha, hb)
+        edge_he[two, 1] = np.where(a_fwd, hb, ha)
+        one = ~two
+        hs = first_he[one]
+        s_fwd = fwd[hs]
+        edge_he[one, 0] = np.where(s_fwd, hs, -1)
+        edge_he[one, 1] = np.where(s_fwd, -1, hs)
+        deg = np.bincount(F.reshape(-1), minlength=n)
+        if not deg.all():
+            raise MeshError(f"unreferenced vertices: {_listing(np.flatnonzero(deg == 0))}")
         # one outgoing halfedge per vertex; boundary vertices take their boundary one
-        vh = np.full(n, -1, dtype=np.int64)
-        vh[origin] = h_all
-        bnd = twin < 0
-        vh[origin[bnd]] = h_all[bnd]
-        ptr, ring_he, reached, deg, _ = _vertex_fans(n, F, twin, vh)
+        vh = np.empty(n, dtype=np.int64)
+        base = 3 * np.arange(m)
+        vh[F[:, 0]] = base + 2  # halfedge 3f + 2 runs F[f, 0] -> F[f, 1]
+        vh[F[:, 1]] = base
+        vh[F[:, 2]] = base + 1
+        bnd = np.flatnonzero(twin < 0)
+        vh[origin[bnd]] = bnd
+        ptr, ring_he, reached = _vertex_fans(n, deg, twin, vh)
         if (reached != deg).any():
             bad = np.flatnonzero(reached != deg)
             raise MeshError(f"non-manifold vertices (more than one fan of faces): {_listing(bad)}")
 
-        efaces = np.where(edge_he >= 0, edge_he // 3, -1)
-        ecorner = np.where(edge_he >= 0, edge_he % 3, -1)
-        k = np.where(efaces[:, 0] >= 0, F[np.maximum(efaces[:, 0], 0), np.maximum(ecorner[:, 0], 0)], -1)
-        l_ = np.where(efaces[:, 1] >= 0, F[np.maximum(efaces[:, 1], 0), np.maximum(ecorner[:, 1], 0)], -1)
+        has = edge_he >= 0
+        efaces = np.where(has, edge_he // 3, -1)
+        ecorner = np.where(has, edge_he % 3, -1)
+        flat = F.reshape(-1)
+        flaps = np.empty((n_e, 4), dtype=np.int64)
+        flaps[:, :2] = edges
+        flaps[:, 2] = np.where(has[:, 0], flat[np.maximum(edge_he[:, 0], 0)], -1)
+        flaps[:, 3] = np.where(has[:, 1], flat[np.maximum(edge_he[:, 1], 0)], -1)
         ro = _readonly
         set_ = object.__setattr__
         set_(self, "_frozen", False)
@@ -573,14 +599,11 @@ class Topology:
         set_(self, "edges", ro(edges))
         set_(self, "face_edges", ro(he_edge.reshape(m, 3)))
         set_(self, "edge_faces", ro(efaces))
-        set_(self, "edge_flaps", ro(np.column_stack([edges, k, l_])))
+        set_(self, "edge_flaps", ro(flaps))
         set_(self, "edge_flap_corners", ro(ecorner))
-        set_(self, "is_boundary_edge", ro(~both))
+        set_(self, "is_boundary_edge", ro(~two))
         set_(self, "halfedge_origin", ro(origin))
-        nxt = h_all - h_all % 3 + (h_all % 3 + 1) % 3
-        set_(self, "halfedge_next", ro(nxt))
         set_(self, "halfedge_twin", ro(twin))
-        set_(self, "halfedge_face", ro(h_all // 3))
         set_(self, "halfedge_edge", ro(he_edge))
         set_(self, "vertex_halfedge", ro(vh))
         set_(self, "_ring_ptr", ro(ptr))
@@ -605,6 +628,19 @@ class Topology:
         return cache[key]
 
     # -- halfedges ---------------------------------------------------------------
+    @property
+    def halfedge_next(self) -> np.ndarray:
+        """(3m,) next halfedge in the same face: ``3 f + (c + 1) % 3``."""
+        def make():
+            h = np.arange(3 * self.n_faces)
+            return _readonly(h - h % 3 + (h % 3 + 1) % 3)
+        return self._cached("next", make)
+
+    @property
+    def halfedge_face(self) -> np.ndarray:
+        """(3m,) face of every halfedge: ``h // 3``."""
+        return self._cached("face", lambda: _readonly(np.arange(3 * self.n_faces) // 3))
+
     @property
     def halfedge_prev(self) -> np.ndarray:
         """(3m,) previous halfedge in the same face."""

@@ -1,0 +1,387 @@
+"""Per-element geometry: worked examples, identities, invariances, libigl agreement."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import ddg
+from conftest import all_meshes, closed_meshes, random_rotation, shared_mesh_path
+
+RIGHT_V = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]])
+RIGHT_F = np.array([[0, 1, 2]])
+
+
+# --------------------------------------------------------------------------------------
+# worked by hand
+# --------------------------------------------------------------------------------------
+
+def test_one_right_triangle():
+    assert ddg.face_areas(RIGHT_V, RIGHT_F) == pytest.approx([0.5])
+    assert np.allclose(ddg.face_normals(RIGHT_V, RIGHT_F), [[0, 0, 1]])
+    assert np.allclose(ddg.corner_angles(RIGHT_V, RIGHT_F), [[np.pi / 2, np.pi / 4, np.pi / 4]])
+    assert np.allclose(ddg.corner_cotangents(RIGHT_V, RIGHT_F), [[0, 1, 1]], atol=1e-15)
+    # the edge opposite corner c, counter-clockwise
+    E = ddg.face_edge_vectors(RIGHT_V, RIGHT_F)[0]
+    assert np.allclose(E, [[-1, 1, 0], [0, -1, 0], [1, 0, 0]])
+    assert np.allclose(ddg.face_edge_lengths(RIGHT_V, RIGHT_F), [[np.sqrt(2), 1, 1]])
+    # right angle: the circumcentre is the midpoint of the hypotenuse, Voronoi = mixed
+    assert np.allclose(ddg.vertex_areas(RIGHT_V, RIGHT_F, "voronoi"), [0.25, 0.125, 0.125])
+    assert np.allclose(ddg.vertex_areas(RIGHT_V, RIGHT_F, "mixed"), [0.25, 0.125, 0.125])
+    assert np.allclose(ddg.vertex_areas(RIGHT_V, RIGHT_F, "barycentric"), [1 / 6] * 3)
+
+
+def test_obtuse_triangle_areas_by_hand():
+    # angle 120 degrees at vertex 0, sides 1, 1
+    V = np.array([[0.0, 0, 0], [1, 0, 0], [np.cos(2 * np.pi / 3), np.sin(2 * np.pi / 3), 0]])
+    F = np.array([[0, 1, 2]])
+    A = np.sqrt(3) / 4
+    assert ddg.face_areas(V, F)[0] == pytest.approx(A)
+    assert np.allclose(ddg.vertex_areas(V, F, "mixed"), [A / 2, A / 4, A / 4])
+    # circumcentric parts: cot(120) = -1/sqrt(3), cot(30) = sqrt(3); |edges|^2 = 1, 1, 3
+    c30, c120 = np.sqrt(3), -1 / np.sqrt(3)
+    # corner c gets (1/8)(|e_{c+1}|^2 cot_{c+1} + |e_{c+2}|^2 cot_{c+2})
+    vor = [(1 * c30 + 1 * c30) / 8, (1 * c30 + 3 * c120) / 8, (3 * c120 + 1 * c30) / 8]
+    assert np.allclose(vor, [A, 0, 0])  # the circumcentre lies on the far side of edge (1, 2)
+    assert np.allclose(ddg.vertex_areas(V, F, "voronoi"), vor, atol=1e-15)
+
+
+def test_regular_tetrahedron_dihedral_angle():
+    V, F = ddg.tetrahedron()
+    interior = np.arccos(1 / 3)  # angle between the faces
+    assert np.allclose(ddg.dihedral_angles(V, F), np.pi - interior)
+    assert np.allclose(ddg.dihedral_angles(V, F, signed=True), np.pi - interior)
+
+
+def test_signed_dihedral_ridge_and_ravine():
+    # two triangles over the edge (0, 1) along x; the flap vertices bend down (ridge) or up
+    for z, sign in ((-0.5, 1), (0.5, -1)):
+        V = np.array([[0.0, 0, 0], [1, 0, 0], [0.5, 1, z], [0.5, -1, z]])
+        F = np.array([[0, 1, 2], [1, 0, 3]])
+        t = ddg.Topology(F)
+        e = int(np.flatnonzero((t.edges == [0, 1]).all(axis=1))[0])
+        phi = ddg.dihedral_angles(V, F, signed=True)
+        expected = 2 * np.arctan2(abs(z), 1.0)
+        assert phi[e] == pytest.approx(sign * expected)
+        assert ddg.dihedral_angles(V, F)[e] == pytest.approx(expected)
+        # boundary edges carry zero
+        assert np.all(phi[t.is_boundary_edge] == 0)
+
+
+def test_dihedral_on_a_mesh_with_concave_edges():
+    V, F = ddg.genus_surface(2, subdivisions=0)
+    phi = ddg.dihedral_angles(V, F, signed=True)
+    vals = np.round(phi / (np.pi / 2), 12)
+    # a union of cubes: flat (0), convex (+90 deg) and concave (-90 deg) edges only
+    assert set(np.unique(vals)) == {-1.0, 0.0, 1.0}
+    convex_polytope = ddg.icosphere(2)
+    assert (ddg.dihedral_angles(*convex_polytope, signed=True) > 0).all()
+
+
+def test_flat_dihedral_angle_is_exactly_zero():
+    V, F = ddg.grid(5, 5, "jittered", seed=3)
+    assert np.abs(ddg.dihedral_angles(V, F, signed=True)).max() == 0.0
+
+
+# --------------------------------------------------------------------------------------
+# identities over families of meshes
+# --------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("name, V, F", all_meshes(), ids=lambda x: x if isinstance(x, str) else "")
+def test_vertex_areas_sum_to_the_area(name, V, F):
+    total = ddg.surface_area(V, F)
+    for kind in ("barycentric", "voronoi", "mixed"):
+        A = ddg.vertex_areas(V, F, kind)
+        assert A.sum() == pytest.approx(total, rel=1e-13), kind
+    assert (ddg.vertex_areas(V, F, "mixed") > 0).all()
+
+
+@pytest.mark.parametrize("name, V, F", all_meshes(), ids=lambda x: x if isinstance(x, str) else "")
+def test_corner_angles_sum_to_pi(name, V, F):
+    theta = ddg.corner_angles(V, F)
+    assert np.allclose(theta.sum(axis=1), np.pi, rtol=0, atol=1e-13)
+    cot = ddg.corner_cotangents(V, F)
+    assert np.allclose(cot, 1 / np.tan(theta), rtol=1e-10, atol=1e-12)
+
+
+def test_mixed_equals_voronoi_without_obtuse_triangles():
+    V, F = ddg.icosphere(3)
+    assert ddg.corner_angles(V, F).max() < np.pi / 2
+    assert np.allclose(ddg.vertex_areas(V, F, "mixed"), ddg.vertex_areas(V, F, "voronoi"), rtol=1e-14)
+
+
+def test_voronoi_parts_go_negative_on_obtuse_meshes():
+    V, F = ddg.grid(8, 8, "delaunay", seed=5)
+    assert ddg.corner_angles(V, F).max() > np.pi / 2
+    # on a non-Delaunay mesh the circumcentric cell of a vertex can be negative
+    V = np.array([[0.0, 0, 0], [2, 0, 0], [1, 0.1, 0], [1, -0.1, 0]])
+    F = np.array([[0, 3, 1], [0, 1, 2]])  # two flat obtuse triangles: edge (0, 1) is long
+    vor = ddg.vertex_areas(V, F, "voronoi")
+    mixed = ddg.vertex_areas(V, F, "mixed")
+    assert vor.min() < 0 < mixed.min()
+    assert vor.sum() == pytest.approx(mixed.sum())
+
+
+@pytest.mark.parametrize("name, V, F, genus", closed_meshes(), ids=lambda x: x if isinstance(x, str) else "")
+def test_closed_meshes_are_outward(name, V, F, genus):
+    # divergence theorem: (1/3) sum_f A_f n_f . x_f = enclosed volume > 0
+    N = ddg.face_normals(V, F)
+    A = ddg.face_areas(V, F)
+    vol = np.sum(A * np.einsum("fi,fi->f", N, V[F].mean(axis=1))) / 3
+    assert vol > 0
+    # the area-weighted normals of a closed surface cancel
+    assert np.allclose((A[:, None] * N).sum(axis=0), 0, atol=1e-12)
+
+
+def _normal_orders(meshes, weighting):
+    errs = []
+    for V, F in meshes:
+        exact = ddg.Sphere().normal(V)
+        errs.append(np.linalg.norm(ddg.vertex_normals(V, F, weighting) - exact, axis=1).max())
+    errs = np.array(errs)
+    return np.log2(errs[:-1] / errs[1:])  # h halves from one mesh to the next
+
+
+@pytest.mark.parametrize("weighting, order", [("uniform", 1), ("area", 1), ("angle", 2)])
+def test_vertex_normal_convergence_orders_on_the_uv_sphere(weighting, order):
+    # max-norm error of the unit normal under refinement (h -> h/2): measured order
+    orders = _normal_orders([ddg.uv_sphere(n, 2 * n) for n in (16, 32, 64, 128)], weighting)
+    assert abs(orders[-1] - order) < 0.05, orders
+
+
+@pytest.mark.parametrize("weighting", ["uniform", "area", "angle"])
+def test_vertex_normals_on_the_icosphere_converge_at_first_order(weighting):
+    # the icosphere's triangles are not symmetric about their vertices: only O(h)
+    orders = _normal_orders([ddg.icosphere(s) for s in (3, 4, 5, 6)], weighting)
+    assert abs(orders[-1] - 1) < 0.05, orders
+
+
+def test_vertex_normals_on_the_torus_converge_at_second_order():
+    torus = ddg.Torus(1.0, 0.4)
+    errs = []
+    for n in (24, 48, 96):
+        V, F = ddg.torus(1.0, 0.4, n, n // 2, diagonal="alternating")
+        N = ddg.vertex_normals(V, F, "angle")
+        errs.append(np.linalg.norm(N - torus.normal(V), axis=1).max())
+    orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    assert np.all(orders > 1.8), orders
+
+
+def test_angle_weighted_normal_ignores_the_triangulation_of_flat_parts():
+    # a cube corner: three flat quadrants meet at the origin; split them differently
+    def corner(splits):
+        P = [np.zeros(3)]
+        F = []
+        axes = [(0, 1), (1, 2), (2, 0)]
+        for (a, b), k in zip(axes, splits):
+            start = len(P)
+            for t in np.linspace(0, np.pi / 2, k + 1):
+                p = np.zeros(3)
+                p[a], p[b] = np.cos(t), np.sin(t)
+                P.append(p)
+            F += [[0, start + i, start + i + 1] for i in range(k)]
+        return np.array(P), np.array(F)
+
+    normals = {w: [] for w in ("uniform", "area", "angle")}
+    for splits in [(1, 1, 1), (3, 1, 2), (5, 4, 1)]:
+        V, F = corner(splits)
+        for w in normals:
+            normals[w].append(ddg.vertex_normals(V, F, w)[0])
+    ang = np.array(normals["angle"])
+    assert np.allclose(ang, ang[0], atol=1e-15)
+    assert np.allclose(ang[0], np.ones(3) / np.sqrt(3))
+    assert not np.allclose(np.array(normals["uniform"]), normals["uniform"][0], atol=1e-3)
+
+
+# --------------------------------------------------------------------------------------
+# invariances
+# --------------------------------------------------------------------------------------
+
+def _quantities(V, F):
+    return {
+        "areas": ddg.face_areas(V, F),
+        "angles": ddg.corner_angles(V, F),
+        "lengths": ddg.edge_lengths(V, F),
+        "dihedral": ddg.dihedral_angles(V, F, signed=True),
+        "mixed": ddg.vertex_areas(V, F, "mixed"),
+        "voronoi": ddg.vertex_areas(V, F, "voronoi"),
+        "fn": ddg.face_normals(V, F),
+        "vn_angle": ddg.vertex_normals(V, F, "angle"),
+        "vn_area": ddg.vertex_normals(V, F, "area"),
+        "vn_uniform": ddg.vertex_normals(V, F, "uniform"),
+    }
+
+
+@pytest.mark.parametrize("mesh", ["torus", "grid"])
+def test_rigid_motion_invariance(mesh, rng):
+    V, F = ddg.torus(1, 0.4, 16, 8, diagonal="random", seed=1) if mesh == "torus" else ddg.grid(6, 6, "delaunay", seed=4)
+    Q = random_rotation(rng)
+    b = rng.normal(size=3)
+    q0 = _quantities(V, F)
+    q1 = _quantities(V @ Q.T + b, F)
+    for key in ("areas", "angles", "lengths", "dihedral", "mixed", "voronoi"):
+        assert np.allclose(q0[key], q1[key], rtol=1e-12, atol=1e-12), key
+    for key in ("fn", "vn_angle", "vn_area", "vn_uniform"):
+        assert np.allclose(q0[key] @ Q.T, q1[key], atol=1e-12), key
+
+
+def test_reflection_flips_the_sign_of_dihedral_angles_only_with_orientation():
+    V, F = ddg.torus(1, 0.4, 12, 8)
+    phi = ddg.dihedral_angles(V, F, signed=True)
+    Vr = V * [1, 1, -1]  # a reflection turns outward normals inward ...
+    assert np.allclose(ddg.dihedral_angles(Vr, F, signed=True), -phi)
+    Fr = F[:, [0, 2, 1]]  # ... and reversing the faces turns them back
+    t, tr = ddg.Topology(F), ddg.Topology(Fr)
+    assert np.array_equal(t.edges, tr.edges)
+    assert np.allclose(ddg.dihedral_angles(Vr, Fr, signed=True), phi)
+
+
+@pytest.mark.parametrize("s", [1e-6, 0.5, 3.0, 1e6])
+def test_scaling(s):
+    V, F = ddg.grid(5, 5, "delaunay", seed=9)
+    V = V + 0.1 * np.sin(3 * V[:, [1, 2, 0]])
+    q0, q1 = _quantities(V, F), _quantities(s * V, F)
+    for key, power in [("areas", 2), ("mixed", 2), ("voronoi", 2), ("lengths", 1), ("angles", 0),
+                       ("dihedral", 0), ("fn", 0), ("vn_angle", 0), ("vn_area", 0)]:
+        assert np.allclose(q1[key], s**power * q0[key], rtol=1e-10, atol=1e-12 * s**power), key
+
+
+def test_permutation_of_vertices_and_faces(rng):
+    V, F = ddg.torus(1, 0.35, 14, 7, diagonal="random", seed=2)
+    pv, pf = rng.permutation(len(V)), rng.permutation(len(F))
+    inv = np.argsort(pv)
+    V2, F2 = V[pv], inv[F][pf]
+    q0, q1 = _quantities(V, F), _quantities(V2, F2)
+    for key in ("areas", "fn"):
+        assert np.allclose(q0[key][pf], q1[key]), key
+    assert np.allclose(q0["angles"][pf], q1["angles"])
+    for key in ("mixed", "voronoi", "vn_angle", "vn_area", "vn_uniform"):
+        assert np.allclose(q0[key][pv], q1[key]), key
+    # edges: compare as dictionaries keyed by the (renumbered) vertex pair
+    e0 = {tuple(sorted(e)): (l, d) for e, l, d in zip(inv[ddg.Topology(F).edges], q0["lengths"], q0["dihedral"])}
+    e1 = {tuple(e): (l, d) for e, l, d in zip(ddg.Topology(F2).edges, q1["lengths"], q1["dihedral"])}
+    assert e0.keys() == e1.keys()
+    assert all(np.allclose(e0[k], e1[k]) for k in e0)
+
+
+def test_topology_argument_gives_the_same_results():
+    V, F = ddg.torus(1, 0.4, 10, 6)
+    t = ddg.Topology(F)
+    for fn in (ddg.face_areas, ddg.face_normals, ddg.corner_angles, ddg.vertex_areas,
+               ddg.vertex_normals, ddg.dihedral_angles, ddg.edge_lengths):
+        assert np.array_equal(fn(V, F), fn(V, t)), fn.__name__
+    with pytest.raises(ddg.MeshError, match="rows but the mesh has"):
+        ddg.face_areas(V[:-1], t)
+
+
+def test_threaded_blocks_match_serial(monkeypatch):
+    V, F = ddg.icosphere(5)  # 20480 faces: several blocks
+    monkeypatch.setattr(ddg.geometry, "_CHUNK", 1000)
+    monkeypatch.setenv("DDG_NUM_THREADS", "1")
+    serial = _quantities(V, F)
+    monkeypatch.setenv("DDG_NUM_THREADS", "3")
+    threaded = _quantities(V, F)
+    for key in serial:
+        assert np.array_equal(serial[key], threaded[key]), key
+
+
+# --------------------------------------------------------------------------------------
+# error paths
+# --------------------------------------------------------------------------------------
+
+DEGENERATE_V = np.array([[0.0, 0, 0], [1, 0, 0], [2, 0, 0], [0, 1, 0]])
+DEGENERATE_F = np.array([[0, 1, 3], [1, 0, 2]])  # face 1 has zero area
+
+
+@pytest.mark.parametrize("fn", [
+    ddg.face_normals, ddg.corner_cotangents,
+    lambda V, F: ddg.vertex_normals(V, F, "angle"),
+    lambda V, F: ddg.vertex_areas(V, F, "mixed"),
+    lambda V, F: ddg.vertex_areas(V, F, "voronoi"),
+    ddg.dihedral_angles,
+])
+def test_zero_area_faces_raise_instead_of_nan(fn):
+    with pytest.raises(ddg.MeshError, match=r"zero-area faces 1"):
+        fn(DEGENERATE_V, DEGENERATE_F)
+
+
+def test_quantities_that_stay_finite_on_degenerate_faces():
+    assert ddg.face_areas(DEGENERATE_V, DEGENERATE_F)[1] == 0
+    assert np.isfinite(ddg.corner_angles(DEGENERATE_V, DEGENERATE_F)).all()
+    assert ddg.vertex_areas(DEGENERATE_V, DEGENERATE_F, "barycentric").sum() == pytest.approx(0.5)
+
+
+def test_vanishing_vertex_normal_is_named():
+    # two faces with opposite normals around vertex 0 only (a folded sheet)
+    V = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], [0, -1, 0]])
+    F = np.array([[0, 1, 2], [0, 1, 3]])  # not consistently oriented: normals cancel at 0, 1
+    with pytest.raises(ddg.MeshError, match=r"vanishes at vertices 0, 1"):
+        ddg.vertex_normals(V, F, "uniform")
+
+
+@pytest.mark.parametrize("call, text", [
+    (lambda: ddg.vertex_normals(RIGHT_V, RIGHT_F, "cotan"), "weighting must be one of"),
+    (lambda: ddg.vertex_areas(RIGHT_V, RIGHT_F, "circumcentric"), "kind must be one of"),
+    (lambda: ddg.face_areas(RIGHT_V[:2], RIGHT_F), "out of range"),
+    (lambda: ddg.face_areas(np.full((3, 3), np.nan), RIGHT_F), "NaN"),
+    (lambda: ddg.face_normals(RIGHT_V[:, :2], RIGHT_F), "shape"),
+])
+def test_bad_arguments(call, text):
+    with pytest.raises(ValueError, match=text):
+        call()
+
+
+def test_dihedral_needs_a_manifold():
+    V = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1]])
+    F = np.array([[0, 1, 2], [1, 0, 3], [0, 1, 4]])
+    with pytest.raises(ddg.MeshError, match="non-manifold edges"):
+        ddg.dihedral_angles(V, F)
+
+
+# --------------------------------------------------------------------------------------
+# libigl agreement (conventions: igl.doublearea is 2A; MASSMATRIX_TYPE_VORONOI is Meyer's
+# mixed area; igl.per_vertex_normals defaults to area weights)
+# --------------------------------------------------------------------------------------
+
+def _igl_meshes():
+    meshes = [("icosphere", *ddg.icosphere(3)),
+              ("torus_random", *ddg.torus(1, 0.3, 20, 10, diagonal="random", seed=5)),
+              ("delaunay", *ddg.grid(10, 10, "delaunay", seed=7)),
+              ("genus2", *ddg.genus_surface(2, 1))]
+    V, F = meshes[2][1], meshes[2][2]
+    meshes.append(("bumpy_delaunay", V + np.c_[0 * V[:, :2], 0.2 * np.sin(5 * V[:, 0]) * V[:, 1]], F))
+    return meshes
+
+
+def _real_meshes():
+    out = []
+    for name in ("spot.obj", "fandisk.obj"):
+        V, F = ddg.load_mesh(shared_mesh_path(name))
+        out.append((name, V, F))
+    return out
+
+
+@pytest.mark.parametrize("which", ["generated", "real"])
+def test_agreement_with_libigl(which):
+    igl = pytest.importorskip("igl")
+    meshes = _igl_meshes() if which == "generated" else _real_meshes()
+    for name, V, F in meshes:
+        V = np.ascontiguousarray(V, dtype=np.float64)
+        F = np.ascontiguousarray(F, dtype=np.int64)
+        rel = lambda a, b: np.abs(a - b).max() / np.abs(b).max()  # noqa: E731
+        assert rel(2 * ddg.face_areas(V, F), igl.doublearea(V, F).ravel()) < 1e-12, name
+        assert rel(ddg.face_normals(V, F), igl.per_face_normals(V, F, np.zeros(3))) < 1e-12, name
+        assert rel(ddg.corner_angles(V, F), igl.internal_angles(V, F)) < 1e-12, name
+        for w, t in (("uniform", igl.PER_VERTEX_NORMALS_WEIGHTING_TYPE_UNIFORM),
+                     ("area", igl.PER_VERTEX_NORMALS_WEIGHTING_TYPE_AREA),
+                     ("angle", igl.PER_VERTEX_NORMALS_WEIGHTING_TYPE_ANGLE)):
+            assert rel(ddg.vertex_normals(V, F, w), igl.per_vertex_normals(V, F, t)) < 1e-12, (name, w)
+        assert rel(ddg.vertex_normals(V, F, "area"), igl.per_vertex_normals(V, F)) < 1e-12
+        M_bary = igl.massmatrix(V, F, igl.MASSMATRIX_TYPE_BARYCENTRIC).diagonal()
+        M_vor = igl.massmatrix(V, F, igl.MASSMATRIX_TYPE_VORONOI).diagonal()
+        assert rel(ddg.vertex_areas(V, F, "barycentric"), M_bary) < 1e-12, name
+        assert rel(ddg.vertex_areas(V, F, "mixed"), M_vor) < 1e-12, name
+        E, _, EF, EI = igl.edge_flaps(F)
+        t = ddg.Topology(F, len(V))
+        assert t.n_edges == len(E)
+        assert {tuple(sorted(e)) for e in E} == {tuple(e) for e in t.edges}
