@@ -514,8 +514,8 @@ class Topology:
     >>> topo = ddg.Topology(F)
     >>> topo.n_vertices, topo.n_edges, topo.n_faces, topo.euler_characteristic, topo.genus
     (6, 12, 8, 2, 0)
-    >>> topo.one_ring(0)
-    array([2, 4, 3, 5])
+    >>> topo.one_ring(4)  # around +z: +x, +y, -x, -y, counter-clockwise seen from outside
+    array([3, 0, 2, 1])
     """
 
     __slots__ = (

@@ -1,0 +1,167 @@
+"""Benchmark of the mesh core against libigl, side by side in one run.
+
+Measures, on icospheres of 20 480, 327 680 and 1 310 720 faces:
+
+* ``Topology(F)`` vs ``igl.edge_flaps(F)`` (edges, face-edge map, edge-face flaps); ddg's
+  Topology also builds halfedges and the cyclic one-rings and checks manifoldness;
+* ``face_areas`` vs ``igl.doublearea``;
+* ``face_normals`` vs ``igl.per_face_normals``;
+* ``vertex_areas(kind="mixed")`` vs ``igl.massmatrix(..., MASSMATRIX_TYPE_VORONOI)``
+  (Meyer's mixed area; igl also assembles the sparse diagonal);
+* ``vertex_normals`` with area / angle / uniform weights vs ``igl.per_vertex_normals``.
+
+Times are medians of ``--repeat`` runs (default 7) in this process; peak memory is the
+growth of the resident set size of a fresh subprocess that loads the mesh from an
+``.npz`` file, resets its high-water mark (``/proc/self/clear_refs``) and makes one call,
+so C++ allocations count too (Linux only).
+
+Run::
+
+    .venv/bin/python benchmarks/bench_core.py            # writes benchmarks/results/core.md
+    .venv/bin/python benchmarks/bench_core.py --sizes 5  # quick run on the 20k mesh only
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent))
+
+import ddg  # noqa: E402
+
+
+def cases():
+    import igl
+
+    return [
+        ("Topology", lambda V, F: ddg.Topology(F), "edge_flaps", lambda V, F: igl.edge_flaps(F)),
+        ("face_areas", lambda V, F: ddg.face_areas(V, F), "doublearea", lambda V, F: igl.doublearea(V, F)),
+        ("face_normals", lambda V, F: ddg.face_normals(V, F),
+         "per_face_normals", lambda V, F: igl.per_face_normals(V, F, np.zeros(3))),
+        ("vertex_areas mixed", lambda V, F: ddg.vertex_areas(V, F, "mixed"),
+         "massmatrix VORONOI", lambda V, F: igl.massmatrix(V, F, igl.MASSMATRIX_TYPE_VORONOI)),
+        ("vertex_normals area", lambda V, F: ddg.vertex_normals(V, F, "area"),
+         "per_vertex_normals AREA", lambda V, F: igl.per_vertex_normals(V, F, igl.PER_VERTEX_NORMALS_WEIGHTING_TYPE_AREA)),
+        ("vertex_normals angle", lambda V, F: ddg.vertex_normals(V, F, "angle"),
+         "per_vertex_normals ANGLE", lambda V, F: igl.per_vertex_normals(V, F, igl.PER_VERTEX_NORMALS_WEIGHTING_TYPE_ANGLE)),
+        ("vertex_normals uniform", lambda V, F: ddg.vertex_normals(V, F, "uniform"),
+         "per_vertex_normals UNIFORM", lambda V, F: igl.per_vertex_normals(V, F, igl.PER_VERTEX_NORMALS_WEIGHTING_TYPE_UNIFORM)),
+    ]
+
+
+def median_time(fn, V, F, repeat):
+    fn(V, F)  # warm up
+    ts = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn(V, F)
+        ts.append(time.perf_counter() - t0)
+    return float(np.median(ts))
+
+
+def peak_memory_child(npz: str, case: int, side: int) -> None:
+    """Entry point of the memory subprocess: prints the peak RSS growth in bytes."""
+    data = np.load(npz)
+    V, F = np.ascontiguousarray(data["V"]), np.ascontiguousarray(data["F"])
+    fns = cases()[case]
+    fn = fns[1] if side == 0 else fns[3]
+    # reset the high-water mark to the current RSS (Linux >= 4.0), then read VmHWM
+    with open("/proc/self/clear_refs", "w") as fh:
+        fh.write("5")
+    before = _status_kib("VmRSS")
+    fn(V, F)
+    print((_status_kib("VmHWM") - before) * 1024)
+
+
+def _status_kib(field: str) -> int:
+    with open("/proc/self/status") as fh:
+        for line in fh:
+            if line.startswith(field + ":"):
+                return int(line.split()[1])
+    raise RuntimeError(f"{field} not in /proc/self/status")
+
+
+def peak_memory(npz: str, case: int, side: int) -> int:
+    out = subprocess.run([sys.executable, __file__, "--memory-child", npz, str(case), str(side)],
+                         check=True, capture_output=True, text=True)
+    return int(out.stdout.strip().splitlines()[-1])
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--sizes", type=int, nargs="+", default=[5, 7, 8],
+                    help="icosphere subdivision levels (5: 20k faces, 7: 328k, 8: 1.3M)")
+    ap.add_argument("--repeat", type=int, default=7)
+    ap.add_argument("--out", default=str(HERE / "results" / "core.md"))
+    ap.add_argument("--memory-child", nargs=3, metavar=("NPZ", "CASE", "SIDE"), help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    if args.memory_child:
+        peak_memory_child(args.memory_child[0], int(args.memory_child[1]), int(args.memory_child[2]))
+        return
+    if args.repeat < 5:
+        ap.error("--repeat must be at least 5")
+
+    import igl
+
+    rows = []
+    tmp = tempfile.mkdtemp()
+    for s in args.sizes:
+        V, F = ddg.icosphere(s)
+        npz = os.path.join(tmp, f"ico{s}.npz")
+        np.savez(npz, V=V, F=F)
+        for ci, (dname, dfn, iname, ifn) in enumerate(cases()):
+            td = median_time(dfn, V, F, args.repeat)
+            ti = median_time(ifn, V, F, args.repeat)
+            md = peak_memory(npz, ci, 0)
+            mi = peak_memory(npz, ci, 1)
+            rows.append(dict(faces=len(F), ddg=dname, igl=iname, t_ddg=td, t_igl=ti, ratio=td / ti,
+                             mem_ddg=md, mem_igl=mi))
+            print(f"{len(F):>8} {dname:<24} {td * 1e3:9.2f} ms   igl {iname:<26} {ti * 1e3:9.2f} ms"
+                  f"   ratio {td / ti:5.2f}   peak MB {md / 2**20:7.1f} / {mi / 2**20:7.1f}", flush=True)
+
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo") as fh:
+            cpu = next(ln.split(":", 1)[1].strip() for ln in fh if ln.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    meta = dict(cpu=cpu, cores=os.cpu_count(), python=platform.python_version(), numpy=np.__version__,
+                igl=getattr(igl, "__version__", "?"), ddg_threads=ddg.geometry._threads(),
+                repeat=args.repeat, date=time.strftime("%Y-%m-%d"))
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    lines = [
+        "# Mesh core vs libigl",
+        "",
+        "Written by `benchmarks/bench_core.py` (median of "
+        f"{args.repeat} runs in one process; peak = growth of the resident set of a fresh process "
+        "over one call, outputs included).",
+        "",
+        f"Machine: {meta['cpu']}, {meta['cores']} cores; Python {meta['python']}, NumPy {meta['numpy']}, "
+        f"libigl {meta['igl']}; ddg per-face kernels on {meta['ddg_threads']} threads. {meta['date']}.",
+        "",
+        "| faces | ddg | time (ms) | libigl | time (ms) | ratio ddg/igl | peak MB ddg | peak MB igl |",
+        "| ---: | --- | ---: | --- | ---: | ---: | ---: | ---: |",
+    ]
+    for r in rows:
+        lines.append(f"| {r['faces']} | `{r['ddg']}` | {r['t_ddg'] * 1e3:.2f} | `{r['igl']}` | "
+                     f"{r['t_igl'] * 1e3:.2f} | {r['ratio']:.2f} | {r['mem_ddg'] / 2**20:.1f} | "
+                     f"{r['mem_igl'] / 2**20:.1f} |")
+    out.write_text("\n".join(lines) + "\n")
+    out.with_suffix(".json").write_text(json.dumps(dict(meta=meta, rows=rows), indent=1))
+    print(f"wrote {out}")
+
+
+if __name__ == "__main__":
+    main()
