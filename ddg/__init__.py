@@ -12,6 +12,11 @@ module                      chapter
 :mod:`ddg.io`               reading and writing OBJ / PLY / OFF / STL
 :mod:`ddg.geometry`         Normals and local averaging: areas, angles, normals,
                             dihedral angles, vertex areas
+:mod:`ddg.cells`            Normals and local averaging: barycentric / Voronoi / mixed
+                            cells as polygons (for drawing and checking areas)
+:mod:`ddg.operators`        Functions on meshes and their gradients; the Laplace–Beltrami
+                            operator: cotan / uniform / mean-value Laplacians, mass
+                            matrices, gradient and divergence, Poisson, diffusion
 :mod:`ddg.plotting`         figures (PyVista off screen, interactive plotly views)
 :mod:`ddg.exercises`        the exercise checker
 ==========================  ==========================================================
@@ -19,6 +24,15 @@ module                      chapter
 Everything listed in ``__all__`` is importable from ``ddg`` directly.
 """
 
+from .cells import (
+    CELL_KINDS,
+    corner_cell_pieces,
+    face_barycenters,
+    face_cell_centers,
+    face_circumcenters,
+    polygon_area,
+    vertex_cell_polygon,
+)
 from .errors import MeshError
 from .geometry import (
     corner_angles,
@@ -51,49 +65,106 @@ from .shapes import (
     torus,
     uv_sphere,
 )
+from .operators import (
+    ImplicitDiffusion,
+    averaging_operator,
+    barycentric_coordinates,
+    cotan_laplacian,
+    cotan_laplacian_intrinsic,
+    cotan_weights,
+    crouzeix_raviart_laplacian,
+    dirichlet_energy,
+    distance_weights,
+    divergence_operator,
+    edge_gradient,
+    face_gradient,
+    gradient_operator,
+    hat_function_gradients,
+    implicit_curvature_flow,
+    interpolate,
+    laplace_beltrami,
+    laplacian_from_weights,
+    mass_matrix,
+    mean_value_weights,
+    smooth,
+    solve_poisson,
+    uniform_laplacian,
+    vertex_gradient,
+)
 from .subdivision import loop_beta, loop_limit_positions, loop_subdivide, loop_subdivision_matrix
 from . import exercises  # noqa: E402
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "CELL_KINDS",
     "Cylinder",
+    "ImplicitDiffusion",
     "LoadReport",
     "MeshError",
     "MeshReport",
     "Sphere",
     "Topology",
     "Torus",
+    "averaging_operator",
+    "barycentric_coordinates",
     "corner_angles",
+    "corner_cell_pieces",
     "corner_cotangents",
+    "cotan_laplacian",
+    "cotan_laplacian_intrinsic",
+    "cotan_weights",
     "criss_cross_cylinder",
+    "crouzeix_raviart_laplacian",
     "cylinder",
     "dihedral_angles",
+    "dirichlet_energy",
+    "distance_weights",
+    "divergence_operator",
+    "edge_gradient",
     "edge_lengths",
     "exercises",
     "face_areas",
+    "face_barycenters",
+    "face_cell_centers",
+    "face_circumcenters",
     "face_edge_lengths",
     "face_edge_vectors",
+    "face_gradient",
     "face_normals",
     "genus_surface",
+    "gradient_operator",
     "grid",
+    "hat_function_gradients",
     "icosahedron",
     "icosphere",
+    "implicit_curvature_flow",
     "inspect_mesh",
+    "interpolate",
+    "laplace_beltrami",
+    "laplacian_from_weights",
     "load_mesh",
     "loop_beta",
     "loop_limit_positions",
     "loop_subdivide",
     "loop_subdivision_matrix",
+    "mass_matrix",
+    "mean_value_weights",
     "merge_duplicate_vertices",
     "octahedron",
+    "polygon_area",
     "save_mesh",
     "schwarz_lantern",
+    "smooth",
+    "solve_poisson",
     "surface_area",
     "tetrahedron",
     "torus",
+    "uniform_laplacian",
     "uv_sphere",
     "validate_mesh",
     "vertex_areas",
+    "vertex_cell_polygon",
+    "vertex_gradient",
     "vertex_normals",
 ]

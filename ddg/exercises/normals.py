@@ -1,9 +1,355 @@
-"""Exercises of the chapter "Normals and local averaging"."""
+"""Exercises of the chapter "Normals and local averaging".
+
+=======================  =====================================================================
+name                     the reader implements
+=======================  =====================================================================
+``face-normals``         ``fn(V, F) -> (m, 3)`` unit face normals (right-hand rule)
+``vertex-normals-angle`` ``fn(V, F) -> (n, 3)`` angle-weighted unit vertex normals
+``barycentric-areas``    ``fn(V, F) -> (n,)`` barycentric vertex areas
+``mixed-areas``          ``fn(V, F) -> (n,)`` mixed (Meyer et al.) vertex areas
+``signed-dihedral``      ``fn(V, F) -> (n_e,)`` signed dihedral angles, in the order of
+                         ``Topology(F).edges``, 0 on boundary edges
+=======================  =====================================================================
+
+Every check compares with a value worked out by hand or with the reference implementation
+in :mod:`ddg.geometry` on generated meshes with fixed seeds, and raises ``AssertionError``
+with a message that says what differed.
+"""
 
 from __future__ import annotations
+
+import itertools
 
 import numpy as np
 
 from . import exercise
+from ..geometry import dihedral_angles, face_normals, surface_area, vertex_areas, vertex_normals
+from ..mesh import Topology
+from ..shapes import Sphere, Torus, cylinder, genus_surface, grid, icosphere, tetrahedron, torus
 
 __all__: list[str] = []
+
+CHAPTER = "Normals and local averaging"
+
+
+# --------------------------------------------------------------------------------------
+# helpers
+# --------------------------------------------------------------------------------------
+
+def _call(fn, V, F, shape):
+    """Call the reader's function on copies, check the shape and finiteness of the result."""
+    Vc, Fc = V.copy(), F.copy()
+    out = np.asarray(fn(Vc, Fc), dtype=float)
+    if not (np.array_equal(Vc, V) and np.array_equal(Fc, F)):
+        raise AssertionError("your function modified its input V or F; work on copies.")
+    if out.shape != shape:
+        raise AssertionError(f"expected an array of shape {shape}, got {out.shape}.")
+    if not np.isfinite(out).all():
+        bad = np.flatnonzero(~np.isfinite(out.reshape(shape[0], -1)).all(axis=1))
+        raise AssertionError(f"the result has NaN or infinite entries (rows {bad[:5].tolist()}"
+                             f"{' ...' if bad.size > 5 else ''}).")
+    return out
+
+
+def _close(got, want, tol, what):
+    err = np.abs(got - want)
+    if not err.max() <= tol:
+        r = int(np.unravel_index(np.argmax(err), err.shape)[0])
+        raise AssertionError(f"{what}: row {r} is {np.round(got[r], 6).tolist()}, expected "
+                             f"{np.round(want[r], 6).tolist()} (max error {err.max():.2e}, "
+                             f"tolerance {tol:.0e}).")
+
+
+def _height_field(seed=0, n=10, amplitude=0.3):
+    """A random Delaunay grid lifted to random heights: irregular, many obtuse triangles."""
+    V, F = grid(n, n, kind="delaunay", seed=seed)
+    rng = np.random.default_rng(seed + 100)
+    V = V.copy()
+    V[:, 2] = amplitude * rng.standard_normal(len(V)) / n
+    return V, F
+
+
+def _noisy_sphere(seed=1, s=2, noise=0.08):
+    V, F = icosphere(s)
+    rng = np.random.default_rng(seed)
+    return V * (1 + noise * rng.uniform(-1, 1, (len(V), 1))), F
+
+
+_CUBE_V = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], float)
+_CUBE_Q = np.array([[4, 6, 7, 5], [0, 1, 3, 2], [2, 3, 7, 6],
+                    [0, 4, 5, 1], [1, 5, 7, 3], [0, 2, 6, 4]])  # ccw seen from outside
+
+
+def cube(splits=(0, 0, 0, 0, 0, 0)):
+    """The unit cube, each square face split along one of its two diagonals.
+
+    ``splits[q] = 0`` cuts face ``q`` along its corners 0–2, ``1`` along 1–3; the 64
+    choices are 64 triangulations of the same surface.
+    """
+    F = []
+    for q, b in zip(_CUBE_Q, splits):
+        F += ([[q[0], q[1], q[2]], [q[0], q[2], q[3]]] if b == 0
+              else [[q[0], q[1], q[3]], [q[1], q[2], q[3]]])
+    return _CUBE_V.copy(), np.array(F, dtype=np.int64)
+
+
+def _hinge(h):
+    """Two triangles sharing the edge (0, 1) on the x axis, wings raised to height ``h``.
+
+    ``h > 0`` is a ravine (valley), ``h < 0`` a ridge; the angle between the normals is
+    ``2 atan(|h|)``.
+    """
+    V = np.array([[0.0, 0, 0], [1, 0, 0], [0.5, 1, h], [0.5, -1, h]])
+    F = np.array([[0, 1, 2], [1, 0, 3]])
+    return V, F
+
+
+# --------------------------------------------------------------------------------------
+# face-normals
+# --------------------------------------------------------------------------------------
+
+ex = exercise("face-normals", "unit face normals from the cross product", CHAPTER)
+
+_TRI = np.array([[0.0, 0, 0], [2, 0, 0], [0, 1, 0]])
+
+
+@ex.add("one counter-clockwise triangle in the xy-plane has normal +e_z",
+        hint="n = (x_j - x_i) x (x_k - x_i) / |(x_j - x_i) x (x_k - x_i)| for F[f] = (i, j, k).")
+def _(fn):
+    N = _call(fn, _TRI, np.array([[0, 1, 2]]), (1, 3))
+    _close(N, np.array([[0.0, 0, 1]]), 1e-12, "normal of the ccw triangle")
+
+
+@ex.add("the same triangle listed clockwise has normal -e_z (right-hand rule)",
+        hint="the order of the vertices in F[f] decides the sign; do not sort the indices.")
+def _(fn):
+    N = _call(fn, _TRI, np.array([[0, 2, 1], [2, 1, 0]]), (2, 3))
+    _close(N, np.array([[0.0, 0, -1], [0.0, 0, -1]]), 1e-12, "normal of the cw triangle")
+
+
+@ex.add("unit length at every scale (a height field scaled by 1e-6 and 1e6)",
+        hint="divide the cross product by its own length, per face.")
+def _(fn):
+    V, F = _height_field(0)
+    for s in (1e-6, 1.0, 1e6):
+        N = _call(fn, s * V, F, (len(F), 3))
+        _close(np.linalg.norm(N, axis=1)[:, None], np.ones((len(F), 1)), 1e-12,
+               f"length of the normals at scale {s:g}")
+
+
+@ex.add("outward on closed meshes (icosphere, torus with random diagonals)",
+        hint="ddg's shapes list faces counter-clockwise seen from outside.")
+def _(fn):
+    V, F = icosphere(2)
+    N = _call(fn, V, F, (len(F), 3))
+    c = V[F].mean(axis=1)
+    if not (np.einsum("fi,fi->f", N, Sphere().normal(c)) > 0.9).all():
+        raise AssertionError("some icosphere normals point inward (or are not normals).")
+    V, F = torus(n_major=16, n_minor=8, diagonal="random", seed=2)
+    N = _call(fn, V, F, (len(F), 3))
+    c = V[F].mean(axis=1)
+    if not (np.einsum("fi,fi->f", N, Torus().normal(c)) > 0.5).all():
+        raise AssertionError("some torus normals point inward (or are not normals).")
+
+
+@ex.add("equals ddg.face_normals on a random Delaunay height field (seed 0)",
+        hint="compute one cross product per face, vectorised over all faces.")
+def _(fn):
+    V, F = _height_field(0)
+    _close(_call(fn, V, F, (len(F), 3)), face_normals(V, F), 1e-12, "face normal")
+
+
+# --------------------------------------------------------------------------------------
+# vertex-normals-angle
+# --------------------------------------------------------------------------------------
+
+ex = exercise("vertex-normals-angle", "angle-weighted vertex normals", CHAPTER)
+
+
+@ex.add("cube corners: (±1, ±1, ±1)/√3 for all 64 splittings of the faces",
+        hint="weight each face normal by the angle of that face at the vertex, not by 1 "
+             "or by the area; a split square still contributes its full 90°.")
+def _(fn):
+    want = (_CUBE_V - 0.5) / np.linalg.norm(_CUBE_V - 0.5, axis=1, keepdims=True)
+    for splits in itertools.product((0, 1), repeat=6):
+        V, F = cube(splits)
+        _close(_call(fn, V, F, (8, 3)), want, 1e-12, f"cube with face splits {splits}")
+
+
+@ex.add("unit length and equal to ddg.vertex_normals(V, F, 'angle') on a noisy icosphere",
+        hint="θ at corner c of face f is atan2(|a × b|, a · b) for the two edges a, b "
+             "leaving that corner; normalise the weighted sum at the end.")
+def _(fn):
+    V, F = _noisy_sphere()
+    _close(_call(fn, V, F, (len(V), 3)), vertex_normals(V, F, "angle"), 1e-10,
+           "vertex normal")
+
+
+@ex.add("boundary vertices: an open cylinder with random diagonals and a height field",
+        hint="sum only over the faces that exist; nothing special is needed at the boundary.")
+def _(fn):
+    for V, F in (cylinder(12, 4, diagonal="random", seed=4), _height_field(3)):
+        _close(_call(fn, V, F, (len(V), 3)), vertex_normals(V, F, "angle"), 1e-10,
+               "vertex normal")
+
+
+@ex.add("the same normals for a torus with regular and with random diagonals",
+        hint="the quads of ddg.torus are planar; only angle weights ignore how they are split.")
+def _(fn):
+    V, F1 = torus(n_major=12, n_minor=6, diagonal="regular")
+    _, F2 = torus(n_major=12, n_minor=6, diagonal="random", seed=5)
+    _close(_call(fn, V, F2, (len(V), 3)), _call(fn, V, F1, (len(V), 3)), 1e-12,
+           "normal with random diagonals vs regular diagonals")
+
+
+# --------------------------------------------------------------------------------------
+# barycentric-areas
+# --------------------------------------------------------------------------------------
+
+ex = exercise("barycentric-areas", "barycentric vertex areas", CHAPTER)
+
+
+@ex.add("one triangle of area 1/2: each vertex gets 1/6",
+        hint="A_i = sum over the triangles T at i of |T| / 3.")
+def _(fn):
+    V = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]])
+    _close(_call(fn, V, np.array([[0, 1, 2]]), (3,))[:, None], np.full((3, 1), 1 / 6), 1e-15,
+           "barycentric area")
+
+
+@ex.add("the areas sum to the surface area (icosphere, open grid, genus-2 surface)",
+        hint="every triangle gives a third of its area to each of its three vertices.")
+def _(fn):
+    for V, F in (icosphere(2), grid(5, 4, kind="jittered"), genus_surface(2, 1)):
+        A = _call(fn, V, F, (len(V),))
+        total = surface_area(V, F)
+        if not abs(A.sum() - total) <= 1e-12 * total:
+            raise AssertionError(f"sum of vertex areas {A.sum():.15g} differs from the "
+                                 f"surface area {total:.15g}.")
+
+
+@ex.add("equals ddg.vertex_areas(V, F, 'barycentric') on a height field and a torus",
+        hint="accumulate with np.bincount(F.ravel(), weights=..., minlength=len(V)).")
+def _(fn):
+    for V, F in (_height_field(1), torus(n_major=10, n_minor=5, diagonal="random", seed=1)):
+        _close(_call(fn, V, F, (len(V),))[:, None], vertex_areas(V, F, "barycentric")[:, None],
+               1e-14, "barycentric area")
+
+
+# --------------------------------------------------------------------------------------
+# mixed-areas
+# --------------------------------------------------------------------------------------
+
+ex = exercise("mixed-areas", "mixed (Voronoi-safe) vertex areas of Meyer et al.", CHAPTER)
+
+
+@ex.add("equilateral triangle (acute): a third of the area at each vertex",
+        hint="non-obtuse triangles use the Voronoi formula "
+             "(|x_i - x_k|² cot θ_j + |x_i - x_j|² cot θ_k) / 8.")
+def _(fn):
+    V = np.array([[0.0, 0, 0], [1, 0, 0], [0.5, np.sqrt(3) / 2, 0]])
+    want = np.full((3, 1), np.sqrt(3) / 12)
+    _close(_call(fn, V, np.array([[0, 1, 2]]), (3,))[:, None], want, 1e-15, "mixed area")
+
+
+@ex.add("right triangle with legs 1: the Voronoi formula gives (1/4, 1/8, 1/8)",
+        hint="a right angle is not obtuse; at the right-angle corner cot = 0.")
+def _(fn):
+    V = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]])
+    _close(_call(fn, V, np.array([[0, 1, 2]]), (3,))[:, None],
+           np.array([[0.25], [0.125], [0.125]]), 1e-15, "mixed area")
+
+
+@ex.add("obtuse triangle of area 1: 1/2 at the obtuse corner, 1/4 at the others "
+        "(in all three rotations of the face)",
+        hint="if T is obtuse, add |T|/2 when the obtuse angle is at x and |T|/4 otherwise "
+             "— the Voronoi formula would give a negative part here.")
+def _(fn):
+    V = np.array([[0.0, 0, 0], [4, 0, 0], [2, 0.5, 0]])
+    for F in ([[0, 1, 2]], [[1, 2, 0]], [[2, 0, 1]]):
+        _close(_call(fn, V, np.array(F), (3,))[:, None], np.array([[0.25], [0.25], [0.5]]),
+               1e-15, f"mixed area for the face {F[0]}")
+
+
+@ex.add("positive, summing to the area, and equal to ddg.vertex_areas(V, F, 'mixed') on a "
+        "random Delaunay grid (seed 0, about half of its triangles obtuse)",
+        hint="decide obtuse / non-obtuse per triangle, then per corner.")
+def _(fn):
+    V, F = grid(12, 12, kind="delaunay", seed=0)
+    A = _call(fn, V, F, (len(V),))
+    if not (A > 0).all():
+        raise AssertionError(f"{int((A <= 0).sum())} vertices have a non-positive mixed area.")
+    _close(A[:, None], vertex_areas(V, F, "mixed")[:, None], 1e-14, "mixed area")
+
+
+@ex.add("equals ddg.vertex_areas(V, F, 'mixed') on a height field and a noisy icosphere",
+        hint="in 3D use dot products and |a × b| for the cotangents: cot θ = a·b / |a × b|.")
+def _(fn):
+    for V, F in (_height_field(2), _noisy_sphere(3)):
+        _close(_call(fn, V, F, (len(V),))[:, None], vertex_areas(V, F, "mixed")[:, None],
+               1e-13, "mixed area")
+
+
+# --------------------------------------------------------------------------------------
+# signed-dihedral
+# --------------------------------------------------------------------------------------
+
+ex = exercise("signed-dihedral", "signed dihedral angles: ridges positive, ravines negative",
+              CHAPTER)
+
+
+def _edges_call(fn, V, F):
+    return _call(fn, V, F, (Topology(F, len(V)).n_edges,))
+
+
+@ex.add("regular tetrahedron: every edge is a ridge of 180° − arccos(1/3) ≈ 109.47°",
+        hint="φ_e = angle(n_0, n_1) with the sign of (n_0 × n_1) · (x_j − x_i), where n_0 "
+             "is the normal of the face that runs i → j (Topology.edge_faces[e, 0]).")
+def _(fn):
+    V, F = tetrahedron()
+    want = np.full((6, 1), np.pi - np.arccos(1 / 3))
+    _close(_edges_call(fn, V, F)[:, None], want, 1e-12, "dihedral angle")
+
+
+@ex.add("a hinge: ravine (wings up) negative, ridge (wings down) positive, "
+        "|φ| = 2 atan|h|, boundary edges 0",
+        hint="return one value per edge of Topology(F).edges, 0 where edge_faces has -1.")
+def _(fn):
+    for h in (0.3, -0.3, 2.0, -2.0):
+        V, F = _hinge(h)
+        topo = Topology(F)
+        want = np.zeros((topo.n_edges, 1))
+        want[topo.interior_edges] = -np.sign(h) * 2 * np.arctan(abs(h))
+        _close(_edges_call(fn, V, F)[:, None], want, 1e-12, f"hinge with h = {h}")
+
+
+@ex.add("nearly flat hinges (h = 1e-9 ... 1e-5): finite and accurate to 1e-9",
+        hint="arccos of a dot product slightly above 1 is NaN: clip it, or use "
+             "atan2(|n_0 × n_1|, n_0 · n_1).")
+def _(fn):
+    for h in (1e-9, -1e-9, 1e-7, 1e-5, -1e-5):
+        V, F = _hinge(h)
+        topo = Topology(F)
+        want = np.zeros((topo.n_edges, 1))
+        want[topo.interior_edges] = -np.sign(h) * 2 * np.arctan(abs(h))
+        _close(_edges_call(fn, V, F)[:, None], want, 1e-9, f"hinge with h = {h:g}")
+
+
+@ex.add("genus-2 slab: 52 ridges of +90°, 8 ravines of −90°, 90 flat edges",
+        hint="the sign must not depend on which endpoint of the edge is called i.")
+def _(fn):
+    V, F = genus_surface(2, 0)
+    phi = _edges_call(fn, V, F)
+    got = [int(np.sum(np.isclose(phi, a, atol=1e-9))) for a in (np.pi / 2, -np.pi / 2, 0.0)]
+    if got != [52, 8, 90]:
+        raise AssertionError(f"found {got[0]} edges of +90°, {got[1]} of −90° and {got[2]} of 0°, "
+                             "expected 52, 8 and 90.")
+
+
+@ex.add("equals ddg.dihedral_angles(V, F, signed=True) on the smooth genus-2 surface and a "
+        "height field",
+        hint="order the result like Topology(F).edges.")
+def _(fn):
+    for V, F in (genus_surface(2, 2), _height_field(4)):
+        _close(_edges_call(fn, V, F)[:, None], dihedral_angles(V, F, signed=True)[:, None],
+               1e-10, "signed dihedral angle")
