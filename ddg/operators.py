@@ -402,7 +402,7 @@ def crouzeix_raviart_laplacian(V, F):
     L_cr : (n_e, n_e) csr_matrix
         Same sign convention as :func:`cotan_laplacian` (negative semi-definite, rows sum
         to zero); indexed like ``Topology.edges``.
-    M_cr : (n_e, n_e) dia_matrix
+    M_cr : (n_e, n_e) csr_matrix, diagonal
         :math:`\int\varphi_E\varphi_{E'} = \delta_{EE'}\,(A_T + A_{T'})/3`: the CR basis is
         orthogonal on every triangle, so this mass matrix is exact, not lumped.
     """
@@ -422,7 +422,7 @@ def crouzeix_raviart_laplacian(V, F):
     L = (L - sp.diags(np.asarray(L.sum(axis=1)).ravel())).tocsr()
     A = 0.5 * q["dbl"]
     m = np.bincount(E.reshape(-1), weights=np.repeat(A / 3.0, 3), minlength=ne)
-    return L, sp.diags(m)
+    return L, sp.diags(m).tocsr()
 
 
 # --------------------------------------------------------------------------------------
@@ -449,13 +449,13 @@ def mass_matrix(V, F, kind: str = "mixed"):
 
     Returns
     -------
-    M : (n, n) scipy.sparse matrix (dia for lumped kinds, csr for "full")
+    M : (n, n) scipy.sparse.csr_matrix (diagonal for the lumped kinds)
         Integrated (length²): ``ones @ M @ ones`` is the surface area.
     """
     if kind not in _MASS_KINDS:
         raise ValueError(f"kind must be one of {_MASS_KINDS}, got {kind!r}")
     if kind != "full":
-        return sp.diags(vertex_areas(V, F, kind))
+        return sp.diags(vertex_areas(V, F, kind)).tocsr()
     V, F, edges, he_edge, pat, _ = _edges_of(V, F)
     A = 0.5 * _face_quantities(V, F)["dbl"]
     w = np.bincount(he_edge, weights=np.repeat(A / 12.0, 3), minlength=len(edges))
