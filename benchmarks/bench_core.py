@@ -24,21 +24,21 @@ Run::
 from __future__ import annotations
 
 import argparse
+from importlib.metadata import version
 import json
 import os
-import platform
-import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
+sys.path.insert(0, str(HERE))
 
 import ddg  # noqa: E402
+from _common import machine, median_time, peak_memory, peak_memory_child  # noqa: E402
 
 
 def cases():
@@ -60,42 +60,9 @@ def cases():
     ]
 
 
-def median_time(fn, V, F, repeat):
-    fn(V, F)  # warm up
-    ts = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn(V, F)
-        ts.append(time.perf_counter() - t0)
-    return float(np.median(ts))
-
-
-def peak_memory_child(npz: str, case: int, side: int) -> None:
-    """Entry point of the memory subprocess: prints the peak RSS growth in bytes."""
-    data = np.load(npz)
-    V, F = np.ascontiguousarray(data["V"]), np.ascontiguousarray(data["F"])
+def peak_memory_child_case(npz: str, case: int, side: int) -> None:
     fns = cases()[case]
-    fn = fns[1] if side == 0 else fns[3]
-    # reset the high-water mark to the current RSS (Linux >= 4.0), then read VmHWM
-    with open("/proc/self/clear_refs", "w") as fh:
-        fh.write("5")
-    before = _status_kib("VmRSS")
-    fn(V, F)
-    print((_status_kib("VmHWM") - before) * 1024)
-
-
-def _status_kib(field: str) -> int:
-    with open("/proc/self/status") as fh:
-        for line in fh:
-            if line.startswith(field + ":"):
-                return int(line.split()[1])
-    raise RuntimeError(f"{field} not in /proc/self/status")
-
-
-def peak_memory(npz: str, case: int, side: int) -> int:
-    out = subprocess.run([sys.executable, __file__, "--memory-child", npz, str(case), str(side)],
-                         check=True, capture_output=True, text=True)
-    return int(out.stdout.strip().splitlines()[-1])
+    peak_memory_child(fns[1] if side == 0 else fns[3], npz)
 
 
 def main() -> None:
@@ -107,7 +74,7 @@ def main() -> None:
     ap.add_argument("--memory-child", nargs=3, metavar=("NPZ", "CASE", "SIDE"), help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.memory_child:
-        peak_memory_child(args.memory_child[0], int(args.memory_child[1]), int(args.memory_child[2]))
+        peak_memory_child_case(args.memory_child[0], int(args.memory_child[1]), int(args.memory_child[2]))
         return
     if args.repeat < 5:
         ap.error("--repeat must be at least 5")
@@ -123,22 +90,14 @@ def main() -> None:
         for ci, (dname, dfn, iname, ifn) in enumerate(cases()):
             td = median_time(dfn, V, F, args.repeat)
             ti = median_time(ifn, V, F, args.repeat)
-            md = peak_memory(npz, ci, 0)
-            mi = peak_memory(npz, ci, 1)
+            md = peak_memory(__file__, npz, ci, 0)
+            mi = peak_memory(__file__, npz, ci, 1)
             rows.append(dict(faces=len(F), ddg=dname, igl=iname, t_ddg=td, t_igl=ti, ratio=td / ti,
                              mem_ddg=md, mem_igl=mi))
             print(f"{len(F):>8} {dname:<24} {td * 1e3:9.2f} ms   igl {iname:<26} {ti * 1e3:9.2f} ms"
                   f"   ratio {td / ti:5.2f}   peak MB {md / 2**20:7.1f} / {mi / 2**20:7.1f}", flush=True)
 
-    cpu = platform.processor() or platform.machine()
-    try:
-        with open("/proc/cpuinfo") as fh:
-            cpu = next(ln.split(":", 1)[1].strip() for ln in fh if ln.startswith("model name"))
-    except (OSError, StopIteration):
-        pass
-    meta = dict(cpu=cpu, cores=os.cpu_count(), python=platform.python_version(), numpy=np.__version__,
-                igl=getattr(igl, "__version__", "?"), ddg_threads=ddg.geometry._threads(),
-                repeat=args.repeat, date=time.strftime("%Y-%m-%d"))
+    meta = dict(machine(), igl=version("libigl"), repeat=args.repeat)
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     lines = [

@@ -1,0 +1,62 @@
+"""Shared machinery of the benchmark scripts: timing, peak memory, machine description."""
+
+from __future__ import annotations
+
+import os
+import platform
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+
+def median_time(fn, V, F, repeat: int) -> float:
+    """Median wall time of ``fn(V, F)`` over ``repeat`` runs after one warm-up call."""
+    fn(V, F)
+    ts = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn(V, F)
+        ts.append(time.perf_counter() - t0)
+    return float(np.median(ts))
+
+
+def _status_kib(field: str) -> int:
+    with open("/proc/self/status") as fh:
+        for line in fh:
+            if line.startswith(field + ":"):
+                return int(line.split()[1])
+    raise RuntimeError(f"{field} not in /proc/self/status")
+
+
+def peak_memory_child(fn, npz: str) -> None:
+    """In a fresh process: load the mesh, reset the RSS high-water mark, call, print bytes."""
+    data = np.load(npz)
+    V, F = np.ascontiguousarray(data["V"]), np.ascontiguousarray(data["F"])
+    with open("/proc/self/clear_refs", "w") as fh:  # Linux >= 4.0: reset VmHWM
+        fh.write("5")
+    before = _status_kib("VmRSS")
+    fn(V, F)
+    print((_status_kib("VmHWM") - before) * 1024)
+
+
+def peak_memory(script: str, npz: str, case: int, side: int) -> int:
+    """Run ``script --memory-child npz case side`` and return the bytes it printed."""
+    out = subprocess.run([sys.executable, script, "--memory-child", npz, str(case), str(side)],
+                         check=True, capture_output=True, text=True)
+    return int(out.stdout.strip().splitlines()[-1])
+
+
+def machine() -> dict:
+    """CPU model, cores and versions, for the results header."""
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo") as fh:
+            cpu = next(ln.split(":", 1)[1].strip() for ln in fh if ln.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    import ddg
+
+    return dict(cpu=cpu, cores=os.cpu_count(), python=platform.python_version(), numpy=np.__version__,
+                ddg_threads=ddg.geometry._threads(), date=time.strftime("%Y-%m-%d"))
