@@ -9,6 +9,7 @@ module                      chapter
 :mod:`ddg.mesh`             Triangle meshes: validation, :class:`Topology`, halfedges
 :mod:`ddg.shapes`           generated meshes and the smooth surfaces they sample
 :mod:`ddg.subdivision`      Triangle meshes: Loop subdivision
+:mod:`ddg.datastructures`   Triangle meshes: memory cost of mesh data structures
 :mod:`ddg.io`               reading and writing OBJ / PLY / OFF / STL
 :mod:`ddg.geometry`         Normals and local averaging: areas, angles, normals,
                             dihedral angles, vertex areas
@@ -92,7 +93,8 @@ from .operators import (
     vertex_gradient,
 )
 from .subdivision import loop_beta, loop_limit_positions, loop_subdivide, loop_subdivision_matrix
-from . import exercises  # noqa: E402
+from . import datastructures, exercises  # noqa: E402
+from .datastructures import memory_table, topology_nbytes
 
 __version__ = "0.1.0"
 
@@ -117,6 +119,7 @@ __all__ = [
     "criss_cross_cylinder",
     "crouzeix_raviart_laplacian",
     "cylinder",
+    "datastructures",
     "dihedral_angles",
     "dirichlet_energy",
     "distance_weights",
@@ -150,6 +153,7 @@ __all__ = [
     "loop_subdivision_matrix",
     "mass_matrix",
     "mean_value_weights",
+    "memory_table",
     "merge_duplicate_vertices",
     "octahedron",
     "polygon_area",
@@ -159,6 +163,7 @@ __all__ = [
     "solve_poisson",
     "surface_area",
     "tetrahedron",
+    "topology_nbytes",
     "torus",
     "uniform_laplacian",
     "uv_sphere",
