@@ -1,0 +1,15 @@
+# Table of contents of the book (Jupyter Book 1, sphinx-external-toc format).
+format: jb-book
+root: book/intro
+parts:
+  - caption: Getting started
+    chapters:
+      - file: book/how-to-use
+      - file: book/notation
+  - caption: Discrete surfaces
+    chapters:
+      - file: book/triangle-meshes
+      - file: book/normals-and-averaging
+  - caption: Back matter
+    chapters:
+      - file: book/references
