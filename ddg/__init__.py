@@ -19,6 +19,8 @@ module                      chapter
                             operator: cotan / uniform / mean-value Laplacians, mass
                             matrices, gradient and divergence, Poisson, diffusion
 :mod:`ddg.plotting`         figures (PyVista off screen, interactive plotly views)
+:mod:`ddg.curvature`        Discrete curvatures: curves, angle defect, mean curvature
+                            normal, principal curvatures
 :mod:`ddg.exercises`        the exercise checker
 ==========================  ==========================================================
 
@@ -33,6 +35,16 @@ from .cells import (
     face_circumcenters,
     polygon_area,
     vertex_cell_polygon,
+)
+from .curvature import (
+    angle_defect,
+    boundary_geodesic_curvature,
+    curve_curvature,
+    curve_turning_angles,
+    gaussian_curvature,
+    mean_curvature,
+    mean_curvature_normal,
+    principal_curvatures,
 )
 from .errors import MeshError
 from .geometry import (
@@ -108,8 +120,10 @@ __all__ = [
     "Sphere",
     "Topology",
     "Torus",
+    "angle_defect",
     "averaging_operator",
     "barycentric_coordinates",
+    "boundary_geodesic_curvature",
     "corner_angles",
     "corner_cell_pieces",
     "corner_cotangents",
@@ -118,6 +132,8 @@ __all__ = [
     "cotan_weights",
     "criss_cross_cylinder",
     "crouzeix_raviart_laplacian",
+    "curve_curvature",
+    "curve_turning_angles",
     "cylinder",
     "datastructures",
     "dihedral_angles",
@@ -135,6 +151,7 @@ __all__ = [
     "face_edge_vectors",
     "face_gradient",
     "face_normals",
+    "gaussian_curvature",
     "genus_surface",
     "gradient_operator",
     "grid",
@@ -152,11 +169,14 @@ __all__ = [
     "loop_subdivide",
     "loop_subdivision_matrix",
     "mass_matrix",
+    "mean_curvature",
+    "mean_curvature_normal",
     "mean_value_weights",
     "memory_table",
     "merge_duplicate_vertices",
     "octahedron",
     "polygon_area",
+    "principal_curvatures",
     "save_mesh",
     "schwarz_lantern",
     "smooth",

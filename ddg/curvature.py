@@ -1,0 +1,244 @@
+r"""Discrete curvatures of curves and triangle meshes (chapter "Discrete curvatures").
+
+Conventions (chapter "Notation and conventions")
+------------------------------------------------
+* Principal curvatures are positive where the surface bends away from its normal: the
+  unit sphere with outward normals has :math:`\kappa_1 = \kappa_2 = 1`.
+* :math:`H = (\kappa_1 + \kappa_2)/2` and :math:`\Delta x = -2Hn` (lectures 000–003;
+  lecture 004 writes :math:`H = \kappa_1 + \kappa_2`).
+* *Integrated* quantities (``angle_defect``, ``mean_curvature_normal(...,
+  integrated=True)``) belong to a vertex as a whole (units: radians, length);
+  *pointwise* ones (``gaussian_curvature``, ``mean_curvature``) are divided by the vertex
+  area (units 1/length², 1/length).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .errors import MeshError
+from .geometry import _mesh, corner_angles, vertex_areas, vertex_normals
+from .mesh import _listing
+from .operators import cotan_laplacian
+
+__all__ = [
+    "angle_defect",
+    "boundary_geodesic_curvature",
+    "curve_curvature",
+    "curve_turning_angles",
+    "gaussian_curvature",
+    "mean_curvature",
+    "mean_curvature_normal",
+    "principal_curvatures",
+]
+
+
+# --------------------------------------------------------------------------------------
+# curves
+# --------------------------------------------------------------------------------------
+
+def _curve(P, closed: bool):
+    P = np.asarray(P, dtype=float)
+    if P.ndim != 2 or P.shape[1] not in (2, 3):
+        raise ValueError(f"a curve is an array of shape (k, 2) or (k, 3), got {P.shape}")
+    if len(P) < (3 if closed else 3):
+        raise ValueError("a curve needs at least 3 points")
+    if not np.isfinite(P).all():
+        raise ValueError("curve points must be finite")
+    E = (np.roll(P, -1, axis=0) - P) if closed else np.diff(P, axis=0)
+    L = np.linalg.norm(E, axis=1)
+    if not (L > 0).all():
+        raise ValueError(f"repeated consecutive points at {_listing(np.flatnonzero(L == 0))}")
+    return P, E, L
+
+
+def curve_turning_angles(P, closed: bool = True) -> np.ndarray:
+    r"""Turning angle :math:`\angle(t_{i-1}, t_i)` of a polygon at each vertex (lecture 000).
+
+    Parameters
+    ----------
+    P : (k, 2) or (k, 3) array_like
+        The vertices in order.
+    closed : bool
+        A closed polygon (edge from the last vertex back to the first) or an open one.
+
+    Returns
+    -------
+    theta : (k,) or (k - 2,) float array
+        For planar curves (``(k, 2)``) the *signed* angle in :math:`(-\pi, \pi]`, positive
+        when turning left (counter-clockwise); for space curves the unsigned angle in
+        :math:`[0, \pi]`. Open curves have no turning angle at their two end points.
+    """
+    P, E, _ = _curve(P, closed)
+    a = np.roll(E, 1, axis=0) if closed else E[:-1]
+    b = E if closed else E[1:]
+    dot = np.einsum("ki,ki->k", a, b)
+    if P.shape[1] == 2:
+        cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+        return np.arctan2(cross, dot)
+    return np.arctan2(np.linalg.norm(np.cross(a, b), axis=1), dot)
+
+
+def curve_curvature(P, closed: bool = True) -> np.ndarray:
+    r"""Pointwise curvature of a polygon: turning angle over the dual arc length.
+
+    :math:`\kappa_i = \dfrac{\angle(t_{i-1}, t_i)}{\tfrac12(\lVert x_i - x_{i-1}\rVert + \lVert x_{i+1} - x_i\rVert)}`,
+    the change of the tangent angle divided by the arc length between the edge midpoints
+    around :math:`x_i` (lecture 000), eq. (curve-curvature). Signed for planar curves.
+
+    Returns
+    -------
+    kappa : (k,) or (k - 2,) float array (units 1/length)
+    """
+    P, E, L = _curve(P, closed)
+    theta = curve_turning_angles(P, closed)
+    if closed:
+        dual = 0.5 * (np.roll(L, 1) + L)
+    else:
+        dual = 0.5 * (L[:-1] + L[1:])
+    return theta / dual
+
+
+# --------------------------------------------------------------------------------------
+# Gaussian curvature: angle defect
+# --------------------------------------------------------------------------------------
+
+def _angle_sums(V, F):
+    V, F, topo = _mesh(V, F, need_topology=True)
+    theta = corner_angles(V, topo)
+    s = np.bincount(F.reshape(-1), weights=theta.reshape(-1), minlength=len(V))
+    return V, topo, s
+
+
+def angle_defect(V, F) -> np.ndarray:
+    r"""The angle defect :math:`\Omega_v = 2\pi - \sum_{T\ni v}\theta_v^T` of every vertex.
+
+    The *integrated* Gaussian curvature of a vertex's cell (lecture 003), eq.
+    (angle-defect). Discrete Gauss–Bonnet holds exactly: on a closed mesh
+    :math:`\sum_v \Omega_v = 2\pi\chi`. At boundary vertices this value is *not* a
+    curvature (the cell is a half-disk); use :func:`boundary_geodesic_curvature` there:
+    :math:`\sum_{v\ \mathrm{interior}}\Omega_v + \sum_{v\ \mathrm{boundary}} k_g(v) = 2\pi\chi`.
+
+    Returns
+    -------
+    Omega : (n,) float array, radians. Same as ``igl.gaussian_curvature``.
+
+    Examples
+    --------
+    >>> import numpy as np, ddg
+    >>> V, F = ddg.icosahedron()
+    >>> bool(np.isclose(ddg.angle_defect(V, F).sum(), 4 * np.pi))
+    True
+    """
+    _, _, s = _angle_sums(V, F)
+    return 2 * np.pi - s
+
+
+def boundary_geodesic_curvature(V, F) -> np.ndarray:
+    r"""Integrated geodesic curvature :math:`k_g(v) = \pi - \sum_{T\ni v}\theta_v^T` of the
+    boundary at every boundary vertex (the turning angle of the boundary polygon within the
+    surface), zero at interior vertices. Radians, shape ``(n,)``."""
+    _, topo, s = _angle_sums(V, F)
+    return np.where(topo.is_boundary_vertex, np.pi - s, 0.0)
+
+
+def _positive_areas(V, F, mass):
+    A = vertex_areas(V, F, mass)
+    if not (A > 0).all():
+        raise MeshError(f"non-positive {mass} vertex areas at vertices {_listing(np.flatnonzero(A <= 0))}")
+    return A
+
+
+def gaussian_curvature(V, F, mass: str = "mixed") -> np.ndarray:
+    r"""Pointwise Gaussian curvature :math:`K_v = \Omega_v / A_v` (lecture 003).
+
+    Parameters
+    ----------
+    mass : {"mixed", "barycentric", "voronoi"}
+        The vertex area :math:`A_v`.
+
+    Returns
+    -------
+    K : (n,) float array (1/length²); at boundary vertices see :func:`angle_defect`.
+    """
+    return angle_defect(V, F) / _positive_areas(V, F, mass)
+
+
+# --------------------------------------------------------------------------------------
+# mean curvature: the cotan Laplacian of the position
+# --------------------------------------------------------------------------------------
+
+def mean_curvature_normal(V, F, mass: str = "mixed", integrated: bool = False) -> np.ndarray:
+    r"""The mean curvature vector :math:`Hn = -\tfrac12\Delta x` at every vertex.
+
+    Parameters
+    ----------
+    mass : {"mixed", "barycentric", "voronoi"}
+        Vertex areas of the pointwise version.
+    integrated : bool
+        False (default): pointwise, :math:`-\tfrac12 M^{-1}L_w x`
+        (:math:`= \frac{1}{4A_i}\sum_j(\cot\alpha_{ij}+\cot\beta_{ij})(x_i - x_j)`), units
+        1/length. True: integrated over the vertex's cell, :math:`-\tfrac12 L_w x`, units
+        length — the gradient of the surface area with respect to :math:`x_i`, halved.
+
+    Returns
+    -------
+    Hn : (n, 3) float array
+        Points along the outward normal where the surface is convex (sphere: :math:`Hn = n/r`).
+        At boundary vertices it also contains the boundary's pull (not a curvature).
+    """
+    V, F, topo = _mesh(V, F, need_topology=True)
+    Hn = -0.5 * (cotan_laplacian(V, topo) @ V)
+    if integrated:
+        return Hn
+    return Hn / _positive_areas(V, topo, mass)[:, None]
+
+
+def mean_curvature(V, F, mass: str = "mixed") -> np.ndarray:
+    r"""Signed pointwise mean curvature :math:`H = \tfrac12\lVert\Delta x\rVert` with the sign of
+    :math:`\langle Hn, n_v\rangle` (:math:`n_v` the angle-weighted vertex normal).
+
+    Lecture 003 defines :math:`H(v_i) = \tfrac12\lVert\Delta_S x_i\rVert` (unsigned); the sign
+    makes convex regions positive with outward normals. Units 1/length, shape ``(n,)``.
+    """
+    V, F, topo = _mesh(V, F, need_topology=True)
+    Hn = mean_curvature_normal(V, topo, mass)
+    N = vertex_normals(V, topo, "angle")
+    s = np.sign(np.einsum("vi,vi->v", Hn, N))
+    return np.where(s < 0, -1.0, 1.0) * np.linalg.norm(Hn, axis=1)
+
+
+def principal_curvatures(V, F, mass: str = "mixed", clip: bool = False):
+    r"""Principal curvatures :math:`\kappa_{1,2} = H \mp \sqrt{H^2 - K}` from the discrete
+    :math:`H` (:func:`mean_curvature`) and :math:`K` (:func:`gaussian_curvature`), lecture 003.
+
+    The two discretizations are independent, so :math:`H^2 - K` can come out negative
+    (most often where the surface is nearly umbilic, e.g. everywhere on a sphere mesh),
+    where no real :math:`\kappa` exist.
+
+    Parameters
+    ----------
+    mass : {"mixed", "barycentric", "voronoi"}
+    clip : bool
+        False (default): raise where :math:`H^2 < K`. True: replace :math:`H^2 - K` by 0
+        there (both curvatures equal :math:`H`), an explicit regularization.
+
+    Returns
+    -------
+    kappa_min, kappa_max : (n,) float arrays (1/length), ``kappa_min <= kappa_max``.
+
+    Raises
+    ------
+    MeshError
+        Where :math:`H^2 < K` and ``clip`` is False (the vertices are named).
+    """
+    V, F, topo = _mesh(V, F, need_topology=True)
+    H = mean_curvature(V, topo, mass)
+    K = gaussian_curvature(V, topo, mass)
+    disc = H * H - K
+    if not clip and (disc < 0).any():
+        bad = np.flatnonzero(disc < 0)
+        raise MeshError(f"H^2 < K at {bad.size} vertices ({_listing(bad)}); min H^2 - K = "
+                        f"{disc.min():.3g}: pass clip=True to set kappa_1 = kappa_2 = H there")
+    r = np.sqrt(np.maximum(disc, 0.0))
+    return H - r, H + r

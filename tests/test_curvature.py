@@ -1,0 +1,101 @@
+"""Discrete curvatures: Gauss-Bonnet exactly, libigl agreement, curves, conventions."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import ddg
+from conftest import closed_meshes, open_meshes, shared_mesh_path
+
+
+@pytest.mark.parametrize("name, V, F, genus", closed_meshes(), ids=lambda x: x if isinstance(x, str) else "")
+def test_gauss_bonnet_closed(name, V, F, genus):
+    assert ddg.angle_defect(V, F).sum() == pytest.approx(2 * np.pi * (2 - 2 * genus), abs=1e-11)
+
+
+@pytest.mark.parametrize("name, V, F, b, genus", open_meshes(), ids=lambda x: x if isinstance(x, str) else "")
+def test_gauss_bonnet_with_boundary(name, V, F, b, genus):
+    t = ddg.Topology(F)
+    total = ddg.angle_defect(V, F)[~t.is_boundary_vertex].sum() + ddg.boundary_geodesic_curvature(V, F).sum()
+    assert total == pytest.approx(2 * np.pi * t.euler_characteristic, abs=1e-11)
+    assert np.all(ddg.boundary_geodesic_curvature(V, F)[~t.is_boundary_vertex] == 0)
+
+
+@pytest.mark.parametrize("mesh", ["spot.obj", "fandisk.obj"])
+def test_gauss_bonnet_on_real_meshes_and_libigl(mesh):
+    igl = pytest.importorskip("igl")
+    V, F = ddg.load_mesh(shared_mesh_path(mesh))
+    d = ddg.angle_defect(V, F)
+    assert d.sum() == pytest.approx(4 * np.pi, abs=1e-10)
+    assert np.abs(d - igl.gaussian_curvature(V, F)).max() < 1e-12
+
+
+def test_invariance_and_scaling():
+    V, F = ddg.torus(1, 0.4, 24, 12, diagonal="random", seed=3)
+    rng = np.random.default_rng(1)
+    Q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+    Q *= np.sign(np.linalg.det(Q))
+    K, H = ddg.gaussian_curvature(V, F), ddg.mean_curvature(V, F)
+    for s in (0.5, 3.0):
+        W = s * V @ Q.T + [1.0, -2.0, 0.5]
+        assert np.allclose(ddg.gaussian_curvature(W, F), K / s**2)
+        assert np.allclose(ddg.mean_curvature(W, F), H / s)
+        assert np.allclose(ddg.angle_defect(W, F), ddg.angle_defect(V, F))
+
+
+def test_sphere_conventions():
+    V, F = ddg.icosphere(4, radius=2.0)
+    assert np.allclose(ddg.mean_curvature(V, F), 0.5, rtol=1e-3)  # H = 1/r > 0 outward
+    Hn = ddg.mean_curvature_normal(V, F)
+    assert np.allclose(Hn, V / 4, atol=3e-3)  # H n = n / r = x / r^2, up to an O(h) tangential part
+    assert np.allclose(ddg.gaussian_curvature(V, F), 0.25, rtol=2e-3)
+    # flipping the orientation flips the sign of H, not of K
+    Fr = F[:, [0, 2, 1]]
+    assert np.allclose(ddg.mean_curvature(V, Fr), -ddg.mean_curvature(V, F))
+    assert np.allclose(ddg.gaussian_curvature(V, Fr), ddg.gaussian_curvature(V, F))
+    # integrated: -1/2 L_w x
+    assert np.allclose(ddg.mean_curvature_normal(V, F, integrated=True),
+                       Hn * ddg.vertex_areas(V, F)[:, None])
+
+
+def test_principal_curvatures_need_an_explicit_choice_where_h2_below_k():
+    V, F = ddg.icosphere(3)
+    with pytest.raises(ddg.MeshError, match="H\\^2 < K at .* pass clip=True"):
+        ddg.principal_curvatures(V, F)
+    k1, k2 = ddg.principal_curvatures(V, F, clip=True)
+    assert np.allclose(k1, k2) and np.allclose(k1, 1, rtol=1e-3)
+    Vc, Fc = ddg.torus(1.0, 0.4, 64, 32)
+    t = ddg.Torus(1.0, 0.4)
+    kmin, kmax = ddg.principal_curvatures(Vc, Fc, clip=True)
+    emin, emax = t.principal_curvatures(Vc)
+    assert np.abs(kmax - emax).max() < 0.05 and np.abs(kmin - emin).max() < 0.05
+    assert (kmin <= kmax).all()
+
+
+def test_curves():
+    th = np.linspace(0, 2 * np.pi, 40, endpoint=False)
+    circle = np.c_[3 * np.cos(th), 3 * np.sin(th)]
+    assert ddg.curve_turning_angles(circle).sum() == pytest.approx(2 * np.pi)
+    assert ddg.curve_turning_angles(circle[::-1]).sum() == pytest.approx(-2 * np.pi)
+    # a regular polygon: kappa = turning angle / side = (2 pi / k) / (2 R sin(pi / k))
+    assert np.allclose(ddg.curve_curvature(circle), (2 * np.pi / 40) / (2 * 3 * np.sin(np.pi / 40)))
+    twice = np.c_[np.cos(2 * th), np.sin(2 * th)]  # winds twice: turning number 2
+    assert ddg.curve_turning_angles(twice).sum() == pytest.approx(4 * np.pi)
+    figure8 = np.c_[np.sin(th), np.sin(th) * np.cos(th)]
+    assert ddg.curve_turning_angles(figure8).sum() == pytest.approx(0, abs=1e-12)
+    helix = np.c_[np.cos(th), np.sin(th), 0.1 * th]
+    k = ddg.curve_curvature(helix, closed=False)
+    assert len(k) == 38 and np.allclose(k, k[0]) and (k > 0).all()
+    with pytest.raises(ValueError, match="repeated consecutive points"):
+        ddg.curve_curvature(np.array([[0.0, 0], [0, 0], [1, 0], [1, 1]]))
+    with pytest.raises(ValueError, match="shape"):
+        ddg.curve_curvature(np.zeros((5, 4)))
+
+
+def test_zero_area_vertices_are_errors_not_nan():
+    V = np.array([[0.0, 0, 0], [2, 0, 0], [1, 0.1, 0], [1, -0.1, 0]])
+    F = np.array([[0, 3, 1], [0, 1, 2]])
+    with pytest.raises(ddg.MeshError, match="non-positive voronoi vertex areas"):
+        ddg.gaussian_curvature(V, F, mass="voronoi")
+    assert np.isfinite(ddg.gaussian_curvature(V, F)).all()
