@@ -19,6 +19,8 @@ module                      chapter
                             operator: cotan / uniform / mean-value Laplacians, mass
                             matrices, gradient and divergence, Poisson, diffusion
 :mod:`ddg.plotting`         figures (PyVista off screen, interactive plotly views)
+:mod:`ddg.surfaces`         Smooth surfaces: parametrizations with exact fundamental
+                            forms, shape operators, curvatures, Laplace–Beltrami (sympy)
 :mod:`ddg.curvature`        Discrete curvatures: curves, angle defect, mean curvature
                             normal, principal curvatures
 :mod:`ddg.exercises`        the exercise checker
@@ -105,7 +107,7 @@ from .operators import (
     vertex_gradient,
 )
 from .subdivision import loop_beta, loop_limit_positions, loop_subdivide, loop_subdivision_matrix
-from . import datastructures, exercises  # noqa: E402
+from . import datastructures, exercises, surfaces  # noqa: E402
 from .datastructures import memory_table, topology_nbytes
 
 __version__ = "0.1.0"
@@ -182,6 +184,7 @@ __all__ = [
     "smooth",
     "solve_poisson",
     "surface_area",
+    "surfaces",
     "tetrahedron",
     "topology_nbytes",
     "torus",
