@@ -66,6 +66,7 @@ from .io import LoadReport, load_mesh, merge_duplicate_vertices, save_mesh
 from .mesh import MeshReport, Topology, inspect_mesh, validate_mesh
 from .shapes import (
     Cylinder,
+    Ellipsoid,
     Sphere,
     Torus,
     criss_cross_cylinder,
@@ -115,6 +116,7 @@ __version__ = "0.1.0"
 __all__ = [
     "CELL_KINDS",
     "Cylinder",
+    "Ellipsoid",
     "ImplicitDiffusion",
     "LoadReport",
     "MeshError",

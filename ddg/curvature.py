@@ -18,7 +18,7 @@ import numpy as np
 
 from .errors import MeshError
 from .geometry import _mesh, corner_angles, vertex_areas, vertex_normals
-from .mesh import _listing
+from .mesh import Topology, _listing, as_vertices
 from .operators import cotan_laplacian
 
 __all__ = [
@@ -104,10 +104,10 @@ def curve_curvature(P, closed: bool = True) -> np.ndarray:
 # --------------------------------------------------------------------------------------
 
 def _angle_sums(V, F):
-    V, F, topo = _mesh(V, F, need_topology=True)
-    theta = corner_angles(V, topo)
-    s = np.bincount(F.reshape(-1), weights=theta.reshape(-1), minlength=len(V))
-    return V, topo, s
+    """Sum of the corner angles at every vertex, shape (n,)."""
+    V, Fa, _ = _mesh(V, F)
+    theta = corner_angles(V, F)
+    return np.bincount(Fa.reshape(-1), weights=theta.reshape(-1), minlength=len(V))
 
 
 def angle_defect(V, F) -> np.ndarray:
@@ -130,16 +130,15 @@ def angle_defect(V, F) -> np.ndarray:
     >>> bool(np.isclose(ddg.angle_defect(V, F).sum(), 4 * np.pi))
     True
     """
-    _, _, s = _angle_sums(V, F)
-    return 2 * np.pi - s
+    return 2 * np.pi - _angle_sums(V, F)
 
 
 def boundary_geodesic_curvature(V, F) -> np.ndarray:
     r"""Integrated geodesic curvature :math:`k_g(v) = \pi - \sum_{T\ni v}\theta_v^T` of the
     boundary at every boundary vertex (the turning angle of the boundary polygon within the
     surface), zero at interior vertices. Radians, shape ``(n,)``."""
-    _, topo, s = _angle_sums(V, F)
-    return np.where(topo.is_boundary_vertex, np.pi - s, 0.0)
+    V, _, topo = _mesh(V, F, need_topology=True)
+    return np.where(topo.is_boundary_vertex, np.pi - _angle_sums(V, topo), 0.0)
 
 
 def _positive_areas(V, F, mass):
@@ -187,11 +186,11 @@ def mean_curvature_normal(V, F, mass: str = "mixed", integrated: bool = False) -
         Points along the outward normal where the surface is convex (sphere: :math:`Hn = n/r`).
         At boundary vertices it also contains the boundary's pull (not a curvature).
     """
-    V, F, topo = _mesh(V, F, need_topology=True)
-    Hn = -0.5 * (cotan_laplacian(V, topo) @ V)
+    Hn = cotan_laplacian(V, F) @ as_vertices(V, F.n_vertices if isinstance(F, Topology) else None)
+    Hn *= -0.5
     if integrated:
         return Hn
-    return Hn / _positive_areas(V, topo, mass)[:, None]
+    return Hn / _positive_areas(V, F, mass)[:, None]
 
 
 def mean_curvature(V, F, mass: str = "mixed") -> np.ndarray:

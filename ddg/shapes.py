@@ -17,6 +17,7 @@ import numpy as np
 
 __all__ = [
     "Cylinder",
+    "Ellipsoid",
     "Sphere",
     "Torus",
     "criss_cross_cylinder",
@@ -564,6 +565,56 @@ class Sphere:
     @property
     def area(self) -> float:
         return 4 * np.pi * self.radius**2
+
+
+@dataclass(frozen=True)
+class Ellipsoid:
+    r"""Ellipsoid :math:`x^2/a^2 + y^2/b^2 + z^2/c^2 = 1`, outward normal, exact fields from
+    the position (valid at every point, the poles included).
+
+    With :math:`q = x^2/a^4 + y^2/b^4 + z^2/c^4`:
+    :math:`n = (x/a^2, y/b^2, z/c^2)/\sqrt q`,
+    :math:`K = 1/(a^2b^2c^2q^2)`,
+    :math:`H = (a^2 + b^2 + c^2 - |x|^2)/(2a^2b^2c^2q^{3/2})` (positive: convex, outward normal).
+    An icosphere scaled by ``(a, b, c)`` samples it exactly.
+    """
+
+    a: float = 1.0
+    b: float = 0.8
+    c: float = 0.6
+
+    def _q(self, P):
+        P = _points(P)
+        return P, (P[:, 0] / self.a**2) ** 2 + (P[:, 1] / self.b**2) ** 2 + (P[:, 2] / self.c**2) ** 2
+
+    def project(self, P):
+        """Radial projection (along the ray from the centre) onto the ellipsoid, ``(k, 3)``."""
+        P = _points(P)
+        s = np.sqrt((P[:, 0] / self.a) ** 2 + (P[:, 1] / self.b) ** 2 + (P[:, 2] / self.c) ** 2)
+        return P / s[:, None]
+
+    def implicit(self, P):
+        P = _points(P)
+        return (P[:, 0] / self.a) ** 2 + (P[:, 1] / self.b) ** 2 + (P[:, 2] / self.c) ** 2 - 1
+
+    def normal(self, P):
+        P, q = self._q(P)
+        g = P / np.array([self.a**2, self.b**2, self.c**2])
+        return g / np.sqrt(q)[:, None]
+
+    def gaussian_curvature(self, P):
+        _, q = self._q(P)
+        return 1.0 / ((self.a * self.b * self.c) ** 2 * q**2)
+
+    def mean_curvature(self, P):
+        P, q = self._q(P)
+        r2 = (P**2).sum(1)
+        return (self.a**2 + self.b**2 + self.c**2 - r2) / (2 * (self.a * self.b * self.c) ** 2 * q**1.5)
+
+    def principal_curvatures(self, P):
+        H, K = self.mean_curvature(P), self.gaussian_curvature(P)
+        r = np.sqrt(np.maximum(H * H - K, 0.0))  # H^2 >= K on a real surface
+        return H - r, H + r
 
 
 @dataclass(frozen=True)
