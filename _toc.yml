@@ -10,6 +10,10 @@ parts:
     chapters:
       - file: book/triangle-meshes
       - file: book/normals-and-averaging
+  - caption: Calculus on meshes
+    chapters:
+      - file: book/functions-and-gradients
+      - file: book/laplace-beltrami
   - caption: Back matter
     chapters:
       - file: book/references

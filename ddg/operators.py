@@ -717,7 +717,8 @@ class _Factor:
         return x
 
 
-def solve_poisson(V, F, b, *, dirichlet=None, mass: str = "mixed", solver: str = "splu"):
+def solve_poisson(V, F, b, *, dirichlet=None, mass: str = "mixed", solver: str = "splu",
+                  project: bool = False):
     r"""Solve the Poisson problem :math:`L_w u = M b` (lecture 002: solve the symmetric system).
 
     Parameters
@@ -729,6 +730,12 @@ def solve_poisson(V, F, b, *, dirichlet=None, mass: str = "mixed", solver: str =
         Vertex indices and the values prescribed there. Required unless the mesh is closed.
     mass : {"mixed", "barycentric", "voronoi", "full"}
     solver : {"splu", "cg"}
+    project : bool
+        Closed meshes only. False (default): a right-hand side that does not integrate to
+        zero is an error. True: remove its constant part first, i.e. solve with
+        :math:`b - \bar b` where :math:`\bar b = \mathbf 1^\top M b / \mathbf 1^\top M\mathbf 1` —
+        for data that is compatible only up to rounding (e.g. the divergence of a
+        divergence-free field), an explicit choice.
 
     Returns
     -------
@@ -757,10 +764,15 @@ def solve_poisson(V, F, b, *, dirichlet=None, mass: str = "mixed", solver: str =
         if topo.n_components != 1:
             raise ValueError("singular Poisson system: several components and no Dirichlet data")
         total = rhs.sum(axis=0)
-        scale = np.abs(rhs).sum(axis=0) + 1e-300
-        if np.any(np.abs(total) > 1e-10 * scale):
-            raise ValueError("singular Poisson system: on a closed surface the right-hand side must "
-                             f"integrate to zero, but sum(M b) = {total}")
+        area_w = np.asarray(M.sum(axis=1)).ravel()
+        if project:
+            rhs = rhs - np.multiply.outer(area_w, total / area_w.sum()).reshape(rhs.shape)
+        else:
+            scale = np.abs(rhs).sum(axis=0) + 1e-300
+            if np.any(np.abs(total) > 1e-10 * scale):
+                raise ValueError("singular Poisson system: on a closed surface the right-hand side must "
+                                 f"integrate to zero, but sum(M b) = {total} (project=True removes "
+                                 "its constant part)")
         # fix the constant by pinning vertex 0, then shift to zero mean
         keep = np.arange(1, n)
         fac = _Factor(-L[keep][:, keep], solver)

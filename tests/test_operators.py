@@ -411,8 +411,16 @@ def test_pointwise_operator_rejects_nonpositive_areas():
 
 def test_poisson_error_paths():
     V, F = ddg.icosphere(2)
-    with pytest.raises(ValueError, match="must integrate to zero"):
+    with pytest.raises(ValueError, match="must integrate to zero.*project=True"):
         ddg.solve_poisson(V, F, np.ones(len(V)))
+    # rounding noise only: incompatible by the relative test, fine once projected
+    rng = np.random.default_rng(0)
+    noise = 1e-16 * rng.normal(size=len(V))
+    u = ddg.solve_poisson(V, F, noise, project=True)
+    assert np.abs(u).max() < 1e-14
+    z = V[:, 2]
+    u = ddg.solve_poisson(V, F, -2 * z + 0.3, project=True)  # the constant 0.3 is removed
+    assert np.allclose(u, ddg.solve_poisson(V, F, -2 * z), atol=1e-12)
     Vg, Fg = ddg.grid(4, 4)
     with pytest.raises(ValueError, match="give Dirichlet values"):
         ddg.solve_poisson(Vg, Fg, np.zeros(len(Vg)))
