@@ -628,13 +628,15 @@ class Topology:
         return cache[key]
 
     # -- halfedges ---------------------------------------------------------------
+    def _rotated(self, shift: int) -> np.ndarray:
+        """``3 f + (c + shift) % 3`` for every halfedge ``3 f + c``."""
+        h = np.arange(3 * self.n_faces)
+        return _readonly(h - h % 3 + (h % 3 + shift) % 3)
+
     @property
     def halfedge_next(self) -> np.ndarray:
         """(3m,) next halfedge in the same face: ``3 f + (c + 1) % 3``."""
-        def make():
-            h = np.arange(3 * self.n_faces)
-            return _readonly(h - h % 3 + (h % 3 + 1) % 3)
-        return self._cached("next", make)
+        return self._cached("next", lambda: self._rotated(1))
 
     @property
     def halfedge_face(self) -> np.ndarray:
@@ -643,11 +645,8 @@ class Topology:
 
     @property
     def halfedge_prev(self) -> np.ndarray:
-        """(3m,) previous halfedge in the same face."""
-        def make():
-            h = np.arange(3 * self.n_faces)
-            return _readonly(h - h % 3 + (h % 3 + 2) % 3)
-        return self._cached("prev", make)
+        """(3m,) previous halfedge in the same face: ``3 f + (c + 2) % 3``."""
+        return self._cached("prev", lambda: self._rotated(2))
 
     @property
     def halfedge_tip(self) -> np.ndarray:
