@@ -97,7 +97,7 @@ def exercise(name: str, title: str, chapter: str) -> Exercise:
 
 
 def _load_all() -> None:
-    from . import functions, laplace, meshes, normals  # noqa: F401  (registration side effects)
+    from . import conventions, functions, laplace, meshes, normals, warmup  # noqa: F401  (registration side effects)
 
 
 def list_exercises() -> list[tuple[str, str, str]]:

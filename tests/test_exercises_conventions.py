@@ -1,0 +1,242 @@
+"""The exercises of "Notation and conventions": reference solutions pass, wrong ones fail."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import ddg
+from ddg.exercises import _REGISTRY, check, list_exercises
+
+CHAPTER = "Notation and conventions"
+
+
+# --------------------------------------------------------------------------------------
+# reference solutions, written from scratch as in the chapter's solution boxes
+# --------------------------------------------------------------------------------------
+
+def halfedge_endpoints_ref(F, h):
+    f, c = np.divmod(np.asarray(h), 3)
+    return F[f, (c + 1) % 3], F[f, (c + 2) % 3]
+
+
+def _halfedges(F):
+    h = np.arange(F.size)
+    return (*halfedge_endpoints_ref(F, h), h)
+
+
+def edge_flaps_ref(F):
+    F = np.asarray(F)
+    origin, tip, h = _halfedges(F)
+    f, c = np.divmod(h, 3)
+    opposite = F[f, c]                        # halfedge 3f + c is opposite corner c
+    keys = np.stack([np.minimum(origin, tip), np.maximum(origin, tip)], axis=1)
+    edges, e = np.unique(keys, axis=0, return_inverse=True)
+    e = e.ravel()
+    flaps = np.full((len(edges), 4), -1, dtype=np.int64)
+    flaps[:, :2] = edges
+    forward = origin < tip                    # runs i -> j
+    flaps[e[forward], 2] = opposite[forward]
+    flaps[e[~forward], 3] = opposite[~forward]
+    return flaps
+
+
+def consistent_orientation_ref(F):
+    origin, tip, _ = _halfedges(np.asarray(F))
+    directed = np.stack([origin, tip], axis=1)
+    return bool(len(np.unique(directed, axis=0)) == len(directed))
+
+
+def pointwise_gaussian_curvature_ref(V, F):
+    theta = ddg.corner_angles(V, F)
+    defect = 2 * np.pi - np.bincount(F.ravel(), theta.ravel(), minlength=len(V))
+    return defect / ddg.vertex_areas(V, F, "mixed")
+
+
+REFERENCES = {
+    "halfedge-endpoints": [halfedge_endpoints_ref,
+                           lambda F, h: tuple(np.array([[F[x // 3][(x % 3 + 1) % 3],
+                                                         F[x // 3][(x % 3 + 2) % 3]]
+                                                        for x in h.tolist()]).T)],
+    "edge-flaps": [edge_flaps_ref, lambda F: ddg.Topology(F).edge_flaps],
+    "consistent-orientation": [consistent_orientation_ref,
+                               lambda F: len(ddg.inspect_mesh(
+                                   np.zeros((F.max() + 1, 3)), F).inconsistent_edges) == 0],
+    "pointwise-gaussian-curvature": [pointwise_gaussian_curvature_ref, ddg.gaussian_curvature],
+}
+
+
+# --------------------------------------------------------------------------------------
+# plausible mistakes; every one fails some check, and every check is failed by one
+# --------------------------------------------------------------------------------------
+
+def _not_implemented(*args):
+    raise NotImplementedError
+
+
+def _he_from_corner(F, h):
+    """The other convention: halfedge 3f + c starts at corner c."""
+    f, c = np.divmod(h, 3)
+    return F[f, c], F[f, (c + 1) % 3]
+
+
+def _he_reversed(F, h):
+    o, t = halfedge_endpoints_ref(F, h)
+    return t, o
+
+
+def _he_ignores_order(F, h):
+    """Endpoints of the halfedges 0, 1, 2, ... instead of those in h."""
+    return halfedge_endpoints_ref(F, np.arange(len(h)) % F.size)
+
+
+def _he_tip_is_corner(F, h):
+    f, c = np.divmod(h, 3)
+    return F[f, (c + 1) % 3], F[f, c]
+
+
+def _he_face_major(F, h):
+    """h = c m + f (corner-major layout) instead of 3 f + c."""
+    c, f = np.divmod(h, len(F))
+    return F[f, (c + 1) % 3], F[f, (c + 2) % 3]
+
+
+def _flaps_swapped(F):
+    return edge_flaps_ref(F)[:, [0, 1, 3, 2]]
+
+
+def _flaps_boundary_in_k(F):
+    """The single face of a boundary edge always goes to column k."""
+    fl = edge_flaps_ref(F)
+    b = fl[:, 2] < 0
+    fl[b, 2], fl[b, 3] = fl[b, 3], -1
+    return fl
+
+
+def _flaps_first_occurrence(F):
+    """Edges in the order they first appear in F (not sorted)."""
+    fl = edge_flaps_ref(F)
+    origin, tip, _ = _halfedges(F)
+    keys = np.stack([np.minimum(origin, tip), np.maximum(origin, tip)], axis=1)
+    _, first = np.unique(keys, axis=0, return_index=True)
+    return fl[np.argsort(first, kind="stable")]
+
+
+def _flaps_i_greater_j(F):
+    """Edges stored as (j, i), j > i, with k and l following the stored direction."""
+    fl = edge_flaps_ref(F)
+    return fl[:, [1, 0, 3, 2]]
+
+
+def _flaps_sorted_by_j(F):
+    fl = edge_flaps_ref(F)
+    return fl[np.lexsort((fl[:, 0], fl[:, 1]))]
+
+
+def _orient_requires_closed(F):
+    """Consistent and closed: every directed halfedge must have its reverse."""
+    origin, tip, _ = _halfedges(F)
+    fwd = set(zip(origin.tolist(), tip.tolist()))
+    return consistent_orientation_ref(F) and all((t, o) in fwd for o, t in fwd)
+
+
+def _orient_sorted_faces(F):
+    return consistent_orientation_ref(np.sort(F, axis=1))
+
+
+def _orient_only_face_zero(F):
+    """Compares only the neighbours of face 0 with face 0."""
+    origin, tip, h = _halfedges(F)
+    mine = set(zip(origin[:3].tolist(), tip[:3].tolist()))
+    return not any((o, t) in mine for o, t in zip(origin[3:].tolist(), tip[3:].tolist()))
+
+
+def _orient_manifold_only(F):
+    """Checks that no edge has more than two faces, which says nothing about orientation."""
+    origin, tip, _ = _halfedges(F)
+    keys = np.stack([np.minimum(origin, tip), np.maximum(origin, tip)], axis=1)
+    _, counts = np.unique(keys, axis=0, return_counts=True)
+    return bool((counts <= 2).all())
+
+
+def _k_integrated(V, F):
+    return ddg.angle_defect(V, F)
+
+
+def _k_barycentric(V, F):
+    return ddg.angle_defect(V, F) / ddg.vertex_areas(V, F, "barycentric")
+
+
+def _k_pi(V, F):
+    return (np.pi - np.bincount(F.ravel(), ddg.corner_angles(V, F).ravel(), minlength=len(V))
+            ) / ddg.vertex_areas(V, F, "mixed")
+
+
+def _k_times_area(V, F):
+    return ddg.angle_defect(V, F) * ddg.vertex_areas(V, F, "mixed")
+
+
+WRONG = {
+    "halfedge-endpoints": [_he_from_corner, _he_reversed, _he_ignores_order, _he_tip_is_corner,
+                           _he_face_major, _not_implemented],
+    "edge-flaps": [_flaps_swapped, _flaps_boundary_in_k, _flaps_first_occurrence,
+                   _flaps_i_greater_j, _flaps_sorted_by_j, _not_implemented],
+    "consistent-orientation": [lambda F: True, lambda F: False, _orient_requires_closed,
+                               _orient_sorted_faces, _orient_only_face_zero,
+                               _orient_manifold_only, lambda F: np.ones(3, bool),
+                               _not_implemented],
+    "pointwise-gaussian-curvature": [_k_integrated, _k_barycentric, _k_pi, _k_times_area,
+                                     _not_implemented],
+}
+
+
+def test_every_exercise_of_the_chapter_is_tested():
+    names = {name for name, chapter, _ in list_exercises() if chapter == CHAPTER}
+    assert names == set(REFERENCES) == set(WRONG)
+    assert len(names) >= 4
+
+
+@pytest.mark.parametrize("name, k", [(n, k) for n, fs in REFERENCES.items() for k in range(len(fs))])
+def test_reference_solution_passes(name, k):
+    report = check(name, REFERENCES[name][k], verbose=False)
+    assert report.passed, str(report)
+    assert report.n_passed == len(report.results) >= 3
+
+
+@pytest.mark.parametrize("name, k", [(n, k) for n, fs in WRONG.items() for k in range(len(fs))])
+def test_wrong_solution_fails(name, k):
+    report = check(name, WRONG[name][k], verbose=False)
+    assert not report.passed, f"a wrong implementation passed every check of {name!r}"
+
+
+@pytest.mark.parametrize("name", sorted(WRONG))
+def test_every_check_is_failed_by_some_wrong_solution(name):
+    """No check is dead weight: each one catches at least one plausible mistake."""
+    n_checks = len(_REGISTRY[name].checks)
+    caught = np.zeros(n_checks, bool)
+    for fn in WRONG[name][:-1]:   # not counting the NotImplementedError stub
+        caught |= [not ok for _, ok, _ in check(name, fn, verbose=False).results]
+    assert caught.all(), [d for (d, _, _), c in zip(_REGISTRY[name].checks, caught) if not c]
+
+
+def test_failure_messages_name_the_convention():
+    report = check("halfedge-endpoints", _he_from_corner, verbose=False)
+    failed = [msg for _, ok, msg in report.results if not ok]
+    assert failed and all("expected" in m or "next(" in m for m in failed)
+    assert any("(c + 1) % 3" in m for m in failed)
+    report = check("edge-flaps", _flaps_i_greater_j, verbose=False)
+    assert any("i < j" in msg for _, ok, msg in report.results if not ok)
+
+
+def test_mobius_strip_is_not_orientable():
+    from ddg.exercises.conventions import _mobius
+
+    F = _mobius()
+    assert not consistent_orientation_ref(F)
+    # flipping any subset of faces does not help (brute force over a small strip)
+    F = _mobius(4)
+    for mask in range(2 ** len(F)):
+        G = F.copy()
+        sel = [(mask >> b) & 1 == 1 for b in range(len(F))]
+        G[sel] = G[sel][:, ::-1]
+        assert not consistent_orientation_ref(G)
