@@ -14,6 +14,10 @@ parts:
     chapters:
       - file: book/functions-and-gradients
       - file: book/laplace-beltrami
+  - caption: Curvature
+    chapters:
+      - file: book/smooth-surfaces
+      - file: book/discrete-curvatures
   - caption: Back matter
     chapters:
       - file: book/references

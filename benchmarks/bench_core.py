@@ -79,8 +79,6 @@ def main() -> None:
     if args.repeat < 5:
         ap.error("--repeat must be at least 5")
 
-    import igl
-
     rows = []
     tmp = tempfile.mkdtemp()
     for s in args.sizes:

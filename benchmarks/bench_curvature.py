@@ -91,7 +91,7 @@ def accuracy(ns):
             warnings.simplefilter("ignore")
             Kb = discrete_gaussian_curvature_measure(mesh, V, rad) / (np.pi * rad**2)
             Hb = discrete_mean_curvature_measure(mesh, V, rad) / (np.pi * rad**2)
-        methods[f"trimesh ball measures (r = 2h)"] = dict(K=Kb, H=Hb)
+        methods["trimesh ball measures (r = 2h)"] = dict(K=Kb, H=Hb)
         for mname, vals in methods.items():
             row = dict(n_faces=len(F), method=mname, h=float(h))
             for q, v in vals.items():

@@ -3,28 +3,34 @@
 Plain ``(V, F)`` NumPy arrays and pure functions; connectivity computed once in an
 immutable :class:`Topology`. Modules follow the book's chapters:
 
-==========================  ==========================================================
-module                      chapter
-==========================  ==========================================================
-:mod:`ddg.mesh`             Triangle meshes: validation, :class:`Topology`, halfedges
-:mod:`ddg.shapes`           generated meshes and the smooth surfaces they sample
-:mod:`ddg.subdivision`      Triangle meshes: Loop subdivision
-:mod:`ddg.datastructures`   Triangle meshes: memory cost of mesh data structures
-:mod:`ddg.io`               reading and writing OBJ / PLY / OFF / STL
-:mod:`ddg.geometry`         Normals and local averaging: areas, angles, normals,
-                            dihedral angles, vertex areas
-:mod:`ddg.cells`            Normals and local averaging: barycentric / Voronoi / mixed
-                            cells as polygons (for drawing and checking areas)
-:mod:`ddg.operators`        Functions on meshes and their gradients; the Laplace–Beltrami
-                            operator: cotan / uniform / mean-value Laplacians, mass
-                            matrices, gradient and divergence, Poisson, diffusion
-:mod:`ddg.plotting`         figures (PyVista off screen, interactive plotly views)
-:mod:`ddg.surfaces`         Smooth surfaces: parametrizations with exact fundamental
-                            forms, shape operators, curvatures, Laplace–Beltrami (sympy)
-:mod:`ddg.curvature`        Discrete curvatures: curves, angle defect, mean curvature
-                            normal, principal curvatures
-:mod:`ddg.exercises`        the exercise checker
-==========================  ==========================================================
+===============================  ============================================================
+module                           chapter
+===============================  ============================================================
+:mod:`ddg.mesh`                  Triangle meshes: validation, :class:`Topology`, halfedges
+:mod:`ddg.shapes`                generated meshes and the smooth surfaces they sample
+:mod:`ddg.subdivision`           Triangle meshes: Loop subdivision
+:mod:`ddg.datastructures`        Triangle meshes: memory cost of mesh data structures
+:mod:`ddg.io`                    reading and writing OBJ / PLY / OFF / STL
+:mod:`ddg.geometry`              Normals and local averaging: areas, angles, normals,
+                                 dihedral angles, vertex areas
+:mod:`ddg.cells`                 Normals and local averaging: barycentric / Voronoi / mixed
+                                 cells as polygons (for drawing and checking areas)
+:mod:`ddg.operators`             Functions on meshes and their gradients; the
+                                 Laplace–Beltrami operator: cotan / uniform / mean-value
+                                 Laplacians, mass matrices, gradient and divergence, Poisson,
+                                 diffusion
+:mod:`ddg.plotting`              figures (PyVista off screen, interactive plotly views)
+:mod:`ddg.surfaces`              Smooth surfaces: parametrizations with exact fundamental
+                                 forms, shape operators, curvatures, Laplace–Beltrami (sympy)
+:mod:`ddg.curvature`             Discrete curvatures: curves, angle defect, mean curvature
+                                 normal, principal curvatures
+:mod:`ddg.curvature_measures`    Discrete curvatures: curvature tensors, Steiner's edge mean
+                                 curvature and offset volumes, triangle-averaged shape
+                                 operators, Crouzeix–Raviart mean curvature, mesh quality
+:mod:`ddg.surface_tools`         Smooth surfaces: fast numeric fields, quadrature, relative
+                                 shape operators
+:mod:`ddg.exercises`             the exercise checker
+===============================  ============================================================
 
 Everything listed in ``__all__`` is importable from ``ddg`` directly.
 """
@@ -47,6 +53,26 @@ from .curvature import (
     mean_curvature,
     mean_curvature_normal,
     principal_curvatures,
+)
+from .curvature_measures import (
+    TRIANGLE_CLASSES,
+    angle_statistics,
+    circumradius_to_shortest_edge,
+    classify_triangles,
+    convex_hull_mesh,
+    crouzeix_raviart_mean_curvature,
+    edge_curvature_tensors,
+    edge_mean_curvature,
+    edge_normals,
+    enclosed_volume,
+    offset_volume_bounds,
+    offset_volume_convex_polytope,
+    offset_volume_monte_carlo,
+    principal_curvatures_from_tensors,
+    triangle_mean_curvature,
+    triangle_shape_operators,
+    vertex_curvature_tensors,
+    vertex_mean_curvature,
 )
 from .errors import MeshError
 from .geometry import (
@@ -108,26 +134,21 @@ from .operators import (
     vertex_gradient,
 )
 from .subdivision import loop_beta, loop_limit_positions, loop_subdivide, loop_subdivision_matrix
-from . import datastructures, exercises, surfaces  # noqa: E402
+from . import datastructures, exercises, surface_tools, surfaces  # noqa: E402
 from .datastructures import memory_table, topology_nbytes
 
 __version__ = "0.1.0"
 
 __all__ = [
-    "CELL_KINDS",
-    "Cylinder",
-    "Ellipsoid",
-    "ImplicitDiffusion",
-    "LoadReport",
-    "MeshError",
-    "MeshReport",
-    "Sphere",
-    "Topology",
-    "Torus",
     "angle_defect",
+    "angle_statistics",
     "averaging_operator",
     "barycentric_coordinates",
     "boundary_geodesic_curvature",
+    "CELL_KINDS",
+    "circumradius_to_shortest_edge",
+    "classify_triangles",
+    "convex_hull_mesh",
     "corner_angles",
     "corner_cell_pieces",
     "corner_cotangents",
@@ -136,16 +157,23 @@ __all__ = [
     "cotan_weights",
     "criss_cross_cylinder",
     "crouzeix_raviart_laplacian",
+    "crouzeix_raviart_mean_curvature",
     "curve_curvature",
     "curve_turning_angles",
+    "Cylinder",
     "cylinder",
     "datastructures",
     "dihedral_angles",
     "dirichlet_energy",
     "distance_weights",
     "divergence_operator",
+    "edge_curvature_tensors",
     "edge_gradient",
     "edge_lengths",
+    "edge_mean_curvature",
+    "edge_normals",
+    "Ellipsoid",
+    "enclosed_volume",
     "exercises",
     "face_areas",
     "face_barycenters",
@@ -163,11 +191,13 @@ __all__ = [
     "icosahedron",
     "icosphere",
     "implicit_curvature_flow",
+    "ImplicitDiffusion",
     "inspect_mesh",
     "interpolate",
     "laplace_beltrami",
     "laplacian_from_weights",
     "load_mesh",
+    "LoadReport",
     "loop_beta",
     "loop_limit_positions",
     "loop_subdivide",
@@ -178,23 +208,38 @@ __all__ = [
     "mean_value_weights",
     "memory_table",
     "merge_duplicate_vertices",
+    "MeshError",
+    "MeshReport",
     "octahedron",
+    "offset_volume_bounds",
+    "offset_volume_convex_polytope",
+    "offset_volume_monte_carlo",
     "polygon_area",
     "principal_curvatures",
+    "principal_curvatures_from_tensors",
     "save_mesh",
     "schwarz_lantern",
     "smooth",
     "solve_poisson",
+    "Sphere",
     "surface_area",
+    "surface_tools",
     "surfaces",
     "tetrahedron",
+    "Topology",
     "topology_nbytes",
+    "Torus",
     "torus",
+    "TRIANGLE_CLASSES",
+    "triangle_mean_curvature",
+    "triangle_shape_operators",
     "uniform_laplacian",
     "uv_sphere",
     "validate_mesh",
     "vertex_areas",
     "vertex_cell_polygon",
+    "vertex_curvature_tensors",
     "vertex_gradient",
+    "vertex_mean_curvature",
     "vertex_normals",
 ]

@@ -41,7 +41,7 @@ def _curve(P, closed: bool):
     P = np.asarray(P, dtype=float)
     if P.ndim != 2 or P.shape[1] not in (2, 3):
         raise ValueError(f"a curve is an array of shape (k, 2) or (k, 3), got {P.shape}")
-    if len(P) < (3 if closed else 3):
+    if len(P) < 3:  # a closed polygon needs a triangle, an open one an interior vertex
         raise ValueError("a curve needs at least 3 points")
     if not np.isfinite(P).all():
         raise ValueError("curve points must be finite")

@@ -683,10 +683,10 @@ class _Factor:
 
     def __init__(self, A: sp.spmatrix, solver: str = "splu", rtol: float = 1e-10):
         self.solver = solver
-        self.A = A.tocsc()
+        self.A = A.tocsr()  # row-major: the faster matrix-vector product for CG
         self.rtol = rtol
         if solver == "splu":
-            self._lu = spla.splu(self.A, permc_spec="COLAMD")
+            self._lu = spla.splu(A.tocsc(), permc_spec="COLAMD")
         elif solver == "cg":
             self._lu = None
         else:
@@ -827,7 +827,7 @@ class ImplicitDiffusion:
         self.t = t
         self.L = cotan_laplacian(V, topo)
         self.M = mass_matrix(V, topo, mass).tocsr()
-        self._factor = _Factor((self.M - t * self.L).tocsc(), solver)
+        self._factor = _Factor(self.M - t * self.L, solver)
 
     @property
     def iterations(self) -> list[int]:
@@ -862,5 +862,5 @@ def implicit_curvature_flow(V, F, t: float, steps: int = 1, *, mass: str = "bary
     for _ in range(int(steps)):
         L = cotan_laplacian(X, topo)
         M = mass_matrix(X, topo, mass).tocsr()
-        X = _Factor((M - t * L).tocsc(), solver).solve(M @ X)
+        X = _Factor(M - t * L, solver).solve(M @ X)
     return X

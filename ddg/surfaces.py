@@ -121,9 +121,15 @@ class ParametricSurface:
         return self._simp(sp.Matrix(2, 2, lambda i, j: -n.dot(d[i][j])))
 
     @cached_property
+    def inverse_metric(self):
+        r""":math:`g^{-1} = \operatorname{adj}(g)/\det g` (fast for 2x2, unlike a general inverse)."""
+        g = self.first_fundamental_form
+        return g.adjugate() / g.det()
+
+    @cached_property
     def shape_operator(self):
         """:math:`S = g^{-1} h` (the matrix of :math:`dn` in the basis :math:`x_u, x_v`)."""
-        return self._simp(self.first_fundamental_form.inv() * self.second_fundamental_form)
+        return self._simp(self.inverse_metric * self.second_fundamental_form)
 
     @cached_property
     def gaussian_curvature(self):
@@ -147,7 +153,7 @@ class ParametricSurface:
         """:math:`\\Delta_S f` of a sympy expression ``f(u, v)`` (Def. 2.10)."""
         sp = _sympy()
         g = self.first_fundamental_form
-        ginv = g.inv()
+        ginv = self.inverse_metric
         sq = sp.sqrt(g.det())
         p = (self.u, self.v)
         out = sum(sp.diff(sq * sum(ginv[i, j] * sp.diff(f, p[j]) for j in range(2)), p[i]) for i in range(2)) / sq
@@ -316,7 +322,7 @@ def catenoid_helicoid(t: float, c: float = 1.0, height: float = 1.0, **kw) -> Pa
     sp = _sympy()
     u, v = _symbols()
     c = sp.nsimplify(c)
-    t = sp.nsimplify(t)
+    t = sp.nsimplify(t, [sp.pi])  # recognise multiples of pi (t = pi/8, not a huge rational)
     cat = (c * sp.cosh(v / c) * sp.cos(u), c * sp.cosh(v / c) * sp.sin(u), v)
     hel = (c * sp.sinh(v / c) * sp.sin(u), -c * sp.sinh(v / c) * sp.cos(u), c * u)
     x = tuple(sp.cos(t) * a + sp.sin(t) * b for a, b in zip(cat, hel))

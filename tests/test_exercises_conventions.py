@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
 import ddg
-from ddg.exercises import _REGISTRY, check, list_exercises
+from exercise_suite import exercise_suite
+from ddg.exercises import check
 
 CHAPTER = "Notation and conventions"
 
@@ -190,35 +190,6 @@ WRONG = {
 }
 
 
-def test_every_exercise_of_the_chapter_is_tested():
-    names = {name for name, chapter, _ in list_exercises() if chapter == CHAPTER}
-    assert names == set(REFERENCES) == set(WRONG)
-    assert len(names) >= 4
-
-
-@pytest.mark.parametrize("name, k", [(n, k) for n, fs in REFERENCES.items() for k in range(len(fs))])
-def test_reference_solution_passes(name, k):
-    report = check(name, REFERENCES[name][k], verbose=False)
-    assert report.passed, str(report)
-    assert report.n_passed == len(report.results) >= 3
-
-
-@pytest.mark.parametrize("name, k", [(n, k) for n, fs in WRONG.items() for k in range(len(fs))])
-def test_wrong_solution_fails(name, k):
-    report = check(name, WRONG[name][k], verbose=False)
-    assert not report.passed, f"a wrong implementation passed every check of {name!r}"
-
-
-@pytest.mark.parametrize("name", sorted(WRONG))
-def test_every_check_is_failed_by_some_wrong_solution(name):
-    """No check is dead weight: each one catches at least one plausible mistake."""
-    n_checks = len(_REGISTRY[name].checks)
-    caught = np.zeros(n_checks, bool)
-    for fn in WRONG[name][:-1]:   # not counting the NotImplementedError stub
-        caught |= [not ok for _, ok, _ in check(name, fn, verbose=False).results]
-    assert caught.all(), [d for (d, _, _), c in zip(_REGISTRY[name].checks, caught) if not c]
-
-
 def test_failure_messages_name_the_convention():
     report = check("halfedge-endpoints", _he_from_corner, verbose=False)
     failed = [msg for _, ok, msg in report.results if not ok]
@@ -240,3 +211,8 @@ def test_mobius_strip_is_not_orientable():
         sel = [(mask >> b) & 1 == 1 for b in range(len(F))]
         G[sel] = G[sel][:, ::-1]
         assert not consistent_orientation_ref(G)
+
+
+(test_every_exercise_of_the_chapter_is_tested, test_reference_solution_passes,
+ test_wrong_solution_fails, test_every_check_is_failed_by_some_wrong_solution) = exercise_suite(
+    CHAPTER, REFERENCES, WRONG)

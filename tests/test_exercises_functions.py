@@ -4,11 +4,11 @@ plausible wrong ones fail."""
 from __future__ import annotations
 
 import numpy as np
-import pytest
 import scipy.sparse as sp
 
 import ddg
-from ddg.exercises import check, list_exercises
+from exercise_suite import exercise_suite
+from ddg.exercises import check
 
 CHAPTER = "Functions on meshes and their gradients"
 
@@ -213,25 +213,6 @@ WRONG = {
 }
 
 
-def test_every_exercise_of_the_chapter_is_tested():
-    names = {name for name, chapter, _ in list_exercises() if chapter == CHAPTER}
-    assert names == set(REFERENCES) == set(WRONG)
-    assert len(names) >= 4
-
-
-@pytest.mark.parametrize("name, k", [(n, k) for n, fs in REFERENCES.items() for k in range(len(fs))])
-def test_reference_solution_passes(name, k):
-    report = check(name, REFERENCES[name][k], verbose=False)
-    assert report.passed, str(report)
-    assert report.n_passed == len(report.results) >= 3
-
-
-@pytest.mark.parametrize("name, k", [(n, k) for n, fs in WRONG.items() for k in range(len(fs))])
-def test_wrong_solution_fails(name, k):
-    report = check(name, WRONG[name][k], verbose=False)
-    assert not report.passed, f"a wrong implementation passed every check of {name!r}"
-
-
 def test_messages_name_the_defect():
     report = check("gradient-operator", _G_interleaved, verbose=False)
     assert any("interleaved" in msg for _, ok, msg in report.results if not ok)
@@ -253,3 +234,8 @@ def test_input_mutation_is_detected():
 def test_dense_gradient_operator_is_refused_with_a_message():
     report = check("gradient-operator", _G_dense, verbose=False)
     assert all("scipy.sparse" in msg for _, ok, msg in report.results if not ok)
+
+
+(test_every_exercise_of_the_chapter_is_tested, test_reference_solution_passes,
+ test_wrong_solution_fails, test_every_check_is_failed_by_some_wrong_solution) = exercise_suite(
+    CHAPTER, REFERENCES, WRONG)

@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 import ddg
-from ddg.exercises import check, list_exercises
+from exercise_suite import exercise_suite
+from ddg.exercises import check
 
 CHAPTER = "The Laplace–Beltrami operator"
 
@@ -206,25 +206,6 @@ WRONG = {
 }
 
 
-def test_every_exercise_of_the_chapter_is_tested():
-    names = {name for name, chapter, _ in list_exercises() if chapter == CHAPTER}
-    assert names == set(REFERENCES) == set(WRONG)
-    assert len(names) >= 4
-
-
-@pytest.mark.parametrize("name, k", [(n, k) for n, fs in REFERENCES.items() for k in range(len(fs))])
-def test_reference_solution_passes(name, k):
-    report = check(name, REFERENCES[name][k], verbose=False)
-    assert report.passed, str(report)
-    assert report.n_passed == len(report.results) >= 3
-
-
-@pytest.mark.parametrize("name, k", [(n, k) for n, fs in WRONG.items() for k in range(len(fs))])
-def test_wrong_solution_fails(name, k):
-    report = check(name, WRONG[name][k], verbose=False)
-    assert not report.passed, f"a wrong implementation passed every check of {name!r}"
-
-
 def test_failure_messages_are_helpful():
     report = check("cotan-laplacian", _lap_positive, verbose=False)
     failed = [msg for _, ok, msg in report.results if not ok]
@@ -240,3 +221,8 @@ def test_input_mutation_is_detected():
     report = check("pointwise-laplacian", mutating, verbose=False)
     assert not report.passed
     assert any("modified" in msg for _, ok, msg in report.results if not ok)
+
+
+(test_every_exercise_of_the_chapter_is_tested, test_reference_solution_passes,
+ test_wrong_solution_fails, test_every_check_is_failed_by_some_wrong_solution) = exercise_suite(
+    CHAPTER, REFERENCES, WRONG)

@@ -4,9 +4,9 @@ and every single check is failed by at least one deliberately wrong implementati
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
 import ddg
+from exercise_suite import exercise_suite
 from ddg.exercises import _REGISTRY, check, list_exercises
 
 CHAPTER = "Triangle meshes"
@@ -133,35 +133,6 @@ def _chapter_exercises():
     return sorted(name for name, ex in _REGISTRY.items() if ex.chapter == CHAPTER)
 
 
-def test_chapter_has_at_least_four_exercises():
-    names = _chapter_exercises()
-    assert len(names) >= 4
-    assert set(names) == set(REFERENCE), "every exercise needs a reference solution here"
-
-
-@pytest.mark.parametrize("name", sorted(REFERENCE))
-def test_reference_solution_passes(name):
-    report = check(name, REFERENCE[name], verbose=False)
-    assert report.passed, str(report)
-    assert report.n_passed == len(_REGISTRY[name].checks) >= 4
-
-
-@pytest.mark.parametrize("name", sorted(REFERENCE))
-def test_every_check_can_fail(name):
-    """Each check is failed by some wrong implementation; each wrong one fails overall."""
-    n_checks = len(_REGISTRY[name].checks)
-    failed_by = {k: [] for k in range(n_checks)}
-    for label, wrong in WRONG[name].items():
-        report = check(name, wrong, verbose=False)
-        assert not report.passed, f"wrong implementation {label!r} passes every check"
-        for k, (_, ok, msg) in enumerate(report.results):
-            if not ok:
-                assert msg, "a failed check must say why"
-                failed_by[k].append(label)
-    never = [_REGISTRY[name].checks[k][0] for k, labels in failed_by.items() if not labels]
-    assert not never, f"checks no wrong implementation fails: {never}"
-
-
 def test_not_implemented_is_reported_not_raised(capsys):
     report = check("one-ring", _not_implemented)
     assert not report.passed and report.n_passed == 0
@@ -183,3 +154,8 @@ def test_reference_one_ring_matches_topology_everywhere():
         topo = ddg.Topology(F, len(V))
         for v in range(topo.n_vertices):
             np.testing.assert_array_equal(one_ring(topo, v), topo.one_ring(v))
+
+
+(test_every_exercise_of_the_chapter_is_tested, test_reference_solution_passes,
+ test_wrong_solution_fails, test_every_check_is_failed_by_some_wrong_solution) = exercise_suite(
+    CHAPTER, REFERENCE, WRONG)

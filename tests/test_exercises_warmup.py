@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
 import ddg
-from ddg.exercises import _REGISTRY, check, list_exercises
+from exercise_suite import exercise_suite
+from ddg.exercises import list_exercises
 
 CHAPTER = "How to use this book"
 
@@ -123,35 +123,11 @@ WRONG = {
 }
 
 
-def test_every_exercise_of_the_chapter_is_tested():
-    names = {name for name, chapter, _ in list_exercises() if chapter == CHAPTER}
-    assert names == set(REFERENCES) == set(WRONG)
-    # with "face-normals", which the chapter borrows from "Normals and local averaging"
-    assert len(names | {"face-normals"}) >= 4
-
-
-@pytest.mark.parametrize("name, k", [(n, k) for n, fs in REFERENCES.items() for k in range(len(fs))])
-def test_reference_solution_passes(name, k):
-    report = check(name, REFERENCES[name][k], verbose=False)
-    assert report.passed, str(report)
-    assert report.n_passed == len(report.results) >= 3
-
-
-@pytest.mark.parametrize("name, k", [(n, k) for n, fs in WRONG.items() for k in range(len(fs))])
-def test_wrong_solution_fails(name, k):
-    report = check(name, WRONG[name][k], verbose=False)
-    assert not report.passed, f"a wrong implementation passed every check of {name!r}"
-
-
-@pytest.mark.parametrize("name", sorted(WRONG))
-def test_every_check_is_failed_by_some_wrong_solution(name):
-    n_checks = len(_REGISTRY[name].checks)
-    caught = np.zeros(n_checks, bool)
-    for fn in WRONG[name][:-1]:   # not counting the NotImplementedError stub
-        caught |= [not ok for _, ok, _ in check(name, fn, verbose=False).results]
-    assert caught.all(), [d for (d, _, _), c in zip(_REGISTRY[name].checks, caught) if not c]
-
-
 def test_exercise_list_shows_the_warmups_in_their_chapter():
     chapters = {name: chapter for name, chapter, _ in list_exercises()}
     assert all(chapters[n] == CHAPTER for n in ("count-elements", "mesh-area", "edge-lengths"))
+
+
+(test_every_exercise_of_the_chapter_is_tested, test_reference_solution_passes,
+ test_wrong_solution_fails, test_every_check_is_failed_by_some_wrong_solution) = exercise_suite(
+    CHAPTER, REFERENCES, WRONG, min_exercises=3)  # plus "face-normals" of the normals chapter

@@ -13,7 +13,7 @@ from ddg import surfaces as sf
 def test_sphere_symbolic():
     S = sf.sphere(2)
     assert sp.simplify(S.gaussian_curvature - sp.Rational(1, 4)) == 0
-    u, v = S.u, S.v
+    v = S.v
     # on 0 < v < pi: H = 1/r with the outward normal
     assert sp.simplify(S.mean_curvature.subs(v, sp.pi / 3)) == sp.Rational(1, 2)
     assert sp.simplify(S.area_element - 4 * sp.Abs(sp.sin(v))) == 0
@@ -25,7 +25,7 @@ def test_sphere_symbolic():
 def test_torus_symbolic_and_numeric():
     R, r = sp.Integer(2), sp.Rational(1, 2)
     T = sf.torus(R, r)
-    u, v = T.u, T.v
+    v = T.v
     assert sp.simplify(T.gaussian_curvature - sp.cos(v) / (r * (R + r * sp.cos(v)))) == 0
     for val in (0, sp.pi / 3, 2):  # around the tube the normal curvature is 1/r
         assert sp.simplify(T.normal_curvature(0, 1).subs(v, val) - 1 / r) == 0

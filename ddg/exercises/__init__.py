@@ -97,7 +97,9 @@ def exercise(name: str, title: str, chapter: str) -> Exercise:
 
 
 def _load_all() -> None:
-    from . import conventions, functions, laplace, meshes, normals, warmup  # noqa: F401  (registration side effects)
+    from . import (  # noqa: F401  (registration side effects)
+        conventions, curvature, functions, laplace, meshes, normals, surfaces, warmup,
+    )
 
 
 def list_exercises() -> list[tuple[str, str, str]]:

@@ -34,7 +34,8 @@ from ..operators import (
     face_gradient,
     hat_function_gradients,
 )
-from ..shapes import grid, icosphere, torus
+from ..shapes import grid, torus
+from ._samples import height_field as _hf, noisy_sphere as _noisy_sphere
 
 __all__: list[str] = []
 
@@ -81,19 +82,8 @@ def _close(got, want, tol, what, relative=False):
             f"(max error {err.max():.2e}, tolerance {tol * scale:.1e}).")
 
 
-def _height_field(seed=0, n=8, amplitude=0.3):
-    """A jittered grid lifted to random heights: a non-planar open mesh."""
-    V, F = grid(n, n, kind="jittered", seed=seed)
-    rng = np.random.default_rng(seed + 100)
-    V = V.copy()
-    V[:, 2] = amplitude * rng.standard_normal(len(V)) / n
-    return V, F
 
 
-def _noisy_sphere(seed=1, s=2, noise=0.08):
-    V, F = icosphere(s)
-    rng = np.random.default_rng(seed)
-    return V * (1 + noise * rng.uniform(-1, 1, (len(V), 1))), F
 
 
 _TRI = np.array([[0.0, 0, 0], [2, 0, 0], [0, 1, 0]])   # area 1, counter-clockwise
@@ -425,3 +415,8 @@ def _(fn):
     for s in (1e-3, 1e3):
         _energy_close(_E_call(fn, s * V, F, u), want, 1e-10,
                       f"energy on the mesh scaled by {s:g}")
+
+
+def _height_field(seed=0, n=8, amplitude=0.3):
+    """A jittered grid lifted to random heights (see :func:`ddg.exercises._samples.height_field`)."""
+    return _hf(seed, n, amplitude, kind="jittered")

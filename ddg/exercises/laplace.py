@@ -31,6 +31,7 @@ from ..geometry import vertex_areas
 from ..mesh import Topology
 from ..operators import ImplicitDiffusion, cotan_laplacian, cotan_weights, laplace_beltrami, uniform_laplacian
 from ..shapes import genus_surface, grid, icosphere, torus
+from ._samples import height_field as _hf, noisy_sphere as _noisy_sphere
 
 __all__: list[str] = []
 
@@ -79,17 +80,8 @@ def _close(got, want, tol, what):
                              f"tolerance {tol:.0e}).")
 
 
-def _noisy_sphere(seed=1, s=2, noise=0.08):
-    V, F = icosphere(s)
-    rng = np.random.default_rng(seed)
-    return V * (1 + noise * rng.uniform(-1, 1, (len(V), 1))), F
 
 
-def _height_field(seed=0, n=8, amplitude=0.3):
-    V, F = grid(n, n, kind="delaunay", seed=seed)
-    V = V.copy()
-    V[:, 2] = amplitude * np.random.default_rng(seed + 100).standard_normal(len(V)) / n
-    return V, F
 
 
 # a one-ring: vertex 0 in the middle of a regular hexagon, plus one extra vertex 7 attached
@@ -334,3 +326,8 @@ def _(fn):
     for t in (1e-3, 0.2):
         want = ImplicitDiffusion(V, F, t, mass="barycentric").step(u)
         _close(_vector(_call(fn, V, F, u, t), len(V), "u_1"), want, 1e-9, f"step with t = {t}")
+
+
+def _height_field(seed=0, n=8, amplitude=0.3):
+    """A delaunay grid lifted to random heights (see :func:`ddg.exercises._samples.height_field`)."""
+    return _hf(seed, n, amplitude, kind="delaunay")

@@ -26,6 +26,7 @@ from . import exercise
 from ..geometry import dihedral_angles, face_normals, surface_area, vertex_areas, vertex_normals
 from ..mesh import Topology
 from ..shapes import Sphere, Torus, cylinder, genus_surface, grid, icosphere, tetrahedron, torus
+from ._samples import height_field as _hf, noisy_sphere as _noisy_sphere
 
 __all__: list[str] = []
 
@@ -60,19 +61,8 @@ def _close(got, want, tol, what):
                              f"tolerance {tol:.0e}).")
 
 
-def _height_field(seed=0, n=10, amplitude=0.3):
-    """A random Delaunay grid lifted to random heights: irregular, many obtuse triangles."""
-    V, F = grid(n, n, kind="delaunay", seed=seed)
-    rng = np.random.default_rng(seed + 100)
-    V = V.copy()
-    V[:, 2] = amplitude * rng.standard_normal(len(V)) / n
-    return V, F
 
 
-def _noisy_sphere(seed=1, s=2, noise=0.08):
-    V, F = icosphere(s)
-    rng = np.random.default_rng(seed)
-    return V * (1 + noise * rng.uniform(-1, 1, (len(V), 1))), F
 
 
 _CUBE_V = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], float)
@@ -353,3 +343,8 @@ def _(fn):
     for V, F in (genus_surface(2, 2), _height_field(4)):
         _close(_edges_call(fn, V, F)[:, None], dihedral_angles(V, F, signed=True)[:, None],
                1e-10, "signed dihedral angle")
+
+
+def _height_field(seed=0, n=10, amplitude=0.3):
+    """A delaunay grid lifted to random heights (see :func:`ddg.exercises._samples.height_field`)."""
+    return _hf(seed, n, amplitude, kind="delaunay")
