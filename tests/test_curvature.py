@@ -99,3 +99,21 @@ def test_zero_area_vertices_are_errors_not_nan():
     with pytest.raises(ddg.MeshError, match="non-positive voronoi vertex areas"):
         ddg.gaussian_curvature(V, F, mass="voronoi")
     assert np.isfinite(ddg.gaussian_curvature(V, F)).all()
+
+
+def test_gauss_bonnet_on_the_cow_pinched_at_a_vertex():
+    # closed but pinched at vertex 253: V - E + F = 1, and the angle defects know it
+    V, F = ddg.load_mesh(shared_mesh_path("cow.obj"))
+    chi = len(V) - len({tuple(sorted(e)) for f in F for e in ((f[0], f[1]), (f[1], f[2]), (f[2], f[0]))}) + len(F)
+    assert chi == 1
+    assert ddg.angle_defect(V, F).sum() == pytest.approx(2 * np.pi * chi, abs=1e-10)
+
+
+def test_gauss_bonnet_with_boundary_on_the_bunny():
+    V, F = ddg.load_mesh(shared_mesh_path("stanford-bunny.obj"))
+    used, F = np.unique(F, return_inverse=True)  # drop the 1113 unreferenced vertices
+    V, F = V[used], F.reshape(-1, 3)
+    t = ddg.Topology(F)
+    assert (t.euler_characteristic, t.n_boundary_components) == (-3, 5)
+    total = ddg.angle_defect(V, t)[~t.is_boundary_vertex].sum() + ddg.boundary_geodesic_curvature(V, t).sum()
+    assert total == pytest.approx(2 * np.pi * t.euler_characteristic, abs=1e-9)
