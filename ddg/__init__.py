@@ -29,6 +29,9 @@ module                           chapter
                                  operators, Crouzeix–Raviart mean curvature, mesh quality
 :mod:`ddg.surface_tools`         Smooth surfaces: fast numeric fields, quadrature, relative
                                  shape operators
+:mod:`ddg.convergence`           Convergence: point–triangle and Hausdorff distances, normal
+                                 deviation, metric distortion and geometric splitting, the
+                                 Schwarz lantern's area
 :mod:`ddg.exercises`             the exercise checker
 ===============================  ============================================================
 
@@ -53,6 +56,15 @@ from .curvature import (
     mean_curvature,
     mean_curvature_normal,
     principal_curvatures,
+)
+from .convergence import (
+    closest_points_on_mesh,
+    geometric_splitting,
+    hausdorff_distance,
+    lantern_area,
+    lantern_hausdorff_distance,
+    metric_distortion,
+    normal_deviation,
 )
 from .curvature_measures import (
     TRIANGLE_CLASSES,
@@ -134,7 +146,7 @@ from .operators import (
     vertex_gradient,
 )
 from .subdivision import loop_beta, loop_limit_positions, loop_subdivide, loop_subdivision_matrix
-from . import datastructures, exercises, surface_tools, surfaces  # noqa: E402
+from . import convergence, datastructures, exercises, surface_tools, surfaces  # noqa: E402
 from .datastructures import memory_table, topology_nbytes
 
 __version__ = "0.1.0"
@@ -148,6 +160,8 @@ __all__ = [
     "CELL_KINDS",
     "circumradius_to_shortest_edge",
     "classify_triangles",
+    "closest_points_on_mesh",
+    "convergence",
     "convex_hull_mesh",
     "corner_angles",
     "corner_cell_pieces",
@@ -185,15 +199,19 @@ __all__ = [
     "face_normals",
     "gaussian_curvature",
     "genus_surface",
+    "geometric_splitting",
     "gradient_operator",
     "grid",
     "hat_function_gradients",
+    "hausdorff_distance",
     "icosahedron",
     "icosphere",
     "implicit_curvature_flow",
     "ImplicitDiffusion",
     "inspect_mesh",
     "interpolate",
+    "lantern_area",
+    "lantern_hausdorff_distance",
     "laplace_beltrami",
     "laplacian_from_weights",
     "load_mesh",
@@ -210,6 +228,8 @@ __all__ = [
     "merge_duplicate_vertices",
     "MeshError",
     "MeshReport",
+    "metric_distortion",
+    "normal_deviation",
     "octahedron",
     "offset_volume_bounds",
     "offset_volume_convex_polytope",

@@ -549,6 +549,16 @@ class Sphere:
         P = _points(P)
         return P / np.linalg.norm(P, axis=1, keepdims=True)
 
+    def closest_point(self, P):
+        """Closest points on the sphere (the radial projection), ``(k, 3)``."""
+        return self.project(P)
+
+    def shape_operator(self, P):
+        r"""The shape operator :math:`dn` at the closest points as ``(k, 3, 3)`` tangent maps:
+        :math:`(I - nn^\top)/r`."""
+        n = self.normal(P)
+        return (np.eye(3) - n[:, :, None] * n[:, None, :]) / self.radius
+
     def principal_curvatures(self, P):
         """``(kappa_min, kappa_max)``, each ``(k,)``."""
         k = np.full(len(_points(P)), 1.0 / self.radius)
@@ -597,6 +607,27 @@ class Ellipsoid:
         P = _points(P)
         return (P[:, 0] / self.a) ** 2 + (P[:, 1] / self.b) ** 2 + (P[:, 2] / self.c) ** 2 - 1
 
+    def closest_point(self, P, iterations: int = 60):
+        r"""Closest points on the ellipsoid (not the radial projection), ``(k, 3)``.
+
+        The closest point is :math:`x_i = p_i a_i^2/(a_i^2 + t)` for the root :math:`t` of
+        :math:`\sum_i p_i^2 a_i^2/(a_i^2 + t)^2 = 1` with :math:`t > -\min a_i^2`, found by
+        safeguarded Newton iterations (points near the surface, within its reach).
+        """
+        P = _points(P)
+        a2 = np.array([self.a, self.b, self.c]) ** 2
+        t = np.zeros(len(P))
+        lo = -a2.min() * (1 - 1e-12)
+        for _ in range(iterations):
+            d = a2 + t[:, None]
+            f = np.sum(P**2 * a2 / d**2, axis=1) - 1
+            df = -2 * np.sum(P**2 * a2 / d**3, axis=1)
+            step = f / df
+            t = np.maximum(t - step, 0.5 * (t + lo))
+            if np.abs(step).max() < 1e-15 * (1 + np.abs(t).max()):
+                break
+        return P * a2 / (a2 + t[:, None])
+
     def normal(self, P):
         P, q = self._q(P)
         g = P / np.array([self.a**2, self.b**2, self.c**2])
@@ -605,6 +636,18 @@ class Ellipsoid:
     def gaussian_curvature(self, P):
         _, q = self._q(P)
         return 1.0 / ((self.a * self.b * self.c) ** 2 * q**2)
+
+    def shape_operator(self, P):
+        r""":math:`dn = (I - nn^\top) D / \lVert Dx\rVert` on the tangent plane,
+        :math:`D = \operatorname{diag}(a^{-2}, b^{-2}, c^{-2})`, at the points ``P`` (on the
+        ellipsoid), ``(k, 3, 3)``."""
+        P = _points(P)
+        D = np.diag(1.0 / np.array([self.a, self.b, self.c]) ** 2)
+        g = P @ D
+        ng = np.linalg.norm(g, axis=1)
+        n = g / ng[:, None]
+        Pi = np.eye(3) - n[:, :, None] * n[:, None, :]
+        return Pi @ D @ Pi / ng[:, None, None]
 
     def mean_curvature(self, P):
         P, q = self._q(P)
@@ -658,6 +701,20 @@ class Torus:
         theta, phi = self.angles(P)
         return np.stack([np.cos(theta) * np.cos(phi), np.cos(theta) * np.sin(phi), np.sin(theta)], -1)
 
+    def closest_point(self, P):
+        """Closest points on the torus, ``(k, 3)`` (off the core circle and the axis)."""
+        return self.project(P)
+
+    def shape_operator(self, P):
+        r""":math:`dn` at the closest points, ``(k, 3, 3)``: :math:`1/r` around the tube,
+        :math:`\cos\theta/(R + r\cos\theta)` around the axis."""
+        theta, phi = self.angles(P)
+        t_tube = np.stack([-np.sin(theta) * np.cos(phi), -np.sin(theta) * np.sin(phi), np.cos(theta)], -1)
+        t_axis = np.stack([-np.sin(phi), np.cos(phi), np.zeros_like(phi)], -1)
+        k_axis = np.cos(theta) / (self.R + self.r * np.cos(theta))
+        return (t_tube[:, :, None] * t_tube[:, None, :] / self.r
+                + k_axis[:, None, None] * t_axis[:, :, None] * t_axis[:, None, :])
+
     def principal_curvatures(self, P):
         """``(kappa_min, kappa_max)``: ``cos theta / (R + r cos theta)`` and ``1/r``."""
         theta, _ = self.angles(P)
@@ -694,6 +751,16 @@ class Cylinder:
         P = _points(P)
         rho = np.hypot(P[:, 0], P[:, 1])[:, None]
         return np.column_stack([P[:, :2] / rho, np.zeros(len(P))])
+
+    def closest_point(self, P):
+        """Closest points on the (infinite) cylinder, ``(k, 3)``."""
+        return self.project(P)
+
+    def shape_operator(self, P):
+        r""":math:`dn = t t^\top / r` with the horizontal tangent :math:`t`, ``(k, 3, 3)``."""
+        n = self.normal(P)
+        t = np.column_stack([-n[:, 1], n[:, 0], np.zeros(len(n))])
+        return t[:, :, None] * t[:, None, :] / self.radius
 
     def principal_curvatures(self, P):
         k = len(_points(P))
