@@ -102,7 +102,10 @@ ddg_runtime_env() {
         # go straight to EGL (Mesa llvmpipe) instead of failing on X first
         export VTK_DEFAULT_OPENGL_WINDOW="${VTK_DEFAULT_OPENGL_WINDOW:-vtkEGLRenderWindow}"
     fi
-    export MPLBACKEND=Agg
+    # MPLBACKEND is left unset: the notebook kernels use matplotlib's inline backend
+    # (MPLBACKEND=Agg would make plt.show() in a notebook display nothing), and plain
+    # scripts fall back to Agg by themselves when there is no display.
+    unset MPLBACKEND
     export JUPYTER_PLATFORM_DIRS=1
     export PYDEVD_DISABLE_FILE_VALIDATION=1
     export PIP_DISABLE_PIP_VERSION_CHECK=1
