@@ -18,6 +18,9 @@ parts:
     chapters:
       - file: book/smooth-surfaces
       - file: book/discrete-curvatures
+  - caption: Convergence
+    chapters:
+      - file: book/convergence
   - caption: Back matter
     chapters:
       - file: book/references

@@ -32,6 +32,8 @@ module                           chapter
 :mod:`ddg.convergence`           Convergence: point–triangle and Hausdorff distances, normal
                                  deviation, metric distortion and geometric splitting, the
                                  Schwarz lantern's area
+:mod:`ddg.convergence_tools`     Convergence: the weak (H^-1) error of the mean curvature,
+                                 triangle quadrature, edge flips, edge lengths in balls
 :mod:`ddg.exercises`             the exercise checker
 ===============================  ============================================================
 
@@ -66,6 +68,7 @@ from .convergence import (
     metric_distortion,
     normal_deviation,
 )
+from .convergence_tools import weak_mean_curvature_error
 from .curvature_measures import (
     TRIANGLE_CLASSES,
     angle_statistics,
@@ -146,7 +149,7 @@ from .operators import (
     vertex_gradient,
 )
 from .subdivision import loop_beta, loop_limit_positions, loop_subdivide, loop_subdivision_matrix
-from . import convergence, datastructures, exercises, surface_tools, surfaces  # noqa: E402
+from . import convergence, convergence_tools, datastructures, exercises, surface_tools, surfaces  # noqa: E402
 from .datastructures import memory_table, topology_nbytes
 
 __version__ = "0.1.0"
@@ -162,6 +165,7 @@ __all__ = [
     "classify_triangles",
     "closest_points_on_mesh",
     "convergence",
+    "convergence_tools",
     "convex_hull_mesh",
     "corner_angles",
     "corner_cell_pieces",
@@ -262,4 +266,5 @@ __all__ = [
     "vertex_gradient",
     "vertex_mean_curvature",
     "vertex_normals",
+    "weak_mean_curvature_error",
 ]

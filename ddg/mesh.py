@@ -454,9 +454,10 @@ def validate_mesh(V, F, *, closed: bool = False, unreferenced: str = "error",
 
 
 def _readonly(a: np.ndarray) -> np.ndarray:
-    a = np.ascontiguousarray(a)
-    a.setflags(write=False)
-    return a
+    """A read-only view (never freezes the caller's array: the flag is set on a view)."""
+    v = np.ascontiguousarray(a).view()
+    v.setflags(write=False)
+    return v
 
 
 class Topology:

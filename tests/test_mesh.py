@@ -340,6 +340,13 @@ def test_topology_is_immutable():
         t.vertex_rings[0] = 5
 
 
+def test_topology_leaves_the_callers_array_writable():
+    V, F = ddg.octahedron()
+    ddg.Topology(F)
+    assert F.flags.writeable
+    F[0, 0] = F[0, 0]  # still writable
+
+
 def test_topology_rejects_bad_vertex_queries():
     t = ddg.Topology(ddg.octahedron()[1])
     for bad in (-1, 6, 1.5, "0"):

@@ -98,7 +98,7 @@ def exercise(name: str, title: str, chapter: str) -> Exercise:
 
 def _load_all() -> None:
     from . import (  # noqa: F401  (registration side effects)
-        conventions, curvature, functions, laplace, meshes, normals, surfaces, warmup,
+        conventions, convergence, curvature, functions, laplace, meshes, normals, surfaces, warmup,
     )
 
 
