@@ -132,3 +132,39 @@ def test_ellipsoid_closest_point():
     n = E.normal(P0)
     P = P0 + 0.05 * rng.uniform(-1, 1, (100, 1)) * n
     assert np.abs(E.closest_point(P) - P0).max() < 1e-12
+
+
+@pytest.mark.parametrize("n", [4, 8, 16, 32])
+def test_criss_cross_l2_counterexample(n):
+    # lecture 004 §3.3: <H_n | phi_v> = lambda_n N_v at valence-4 and valence-8 vertices,
+    # lambda_n = 2 (1 - cos(pi / n)) = h_n^2, barycentric masses (2/3) h^2 and (4/3) h^2,
+    # hence H_n(p4) = 2 H_n(p8): no L^2 convergence
+    V, F = ddg.criss_cross_cylinder(n)
+    t = ddg.Topology(F)
+    inner = ~t.is_boundary_vertex
+    h = 2 * np.sin(np.pi / (2 * n))
+    lam = 2 * (1 - np.cos(np.pi / n))
+    assert lam / h**2 == pytest.approx(1, abs=1e-14)
+    N = np.c_[V[:, :2], np.zeros(len(V))]  # outward radial unit normal (unit radius)
+    weak = -(ddg.cotan_laplacian(V, t) @ V)  # <H|phi_i> in the lecture's H = kappa1 + kappa2
+    assert np.allclose(weak[inner], lam * N[inner], atol=1e-14)
+    m = ddg.vertex_areas(V, t, "barycentric")
+    val = t.valence
+    v4, v8 = inner & (val == 4), inner & (val == 8)
+    assert np.allclose(m[v4], 2 / 3 * h**2) and np.allclose(m[v8], 4 / 3 * h**2)
+    Hn = np.linalg.norm(weak / m[:, None], axis=1)
+    assert np.allclose(Hn[v4], 2 * Hn[v8]) and np.allclose(Hn[v8], 0.75)
+    # with mixed (= Voronoi: right isosceles) areas both masses are h^2 and H_n = N exactly
+    mm = ddg.vertex_areas(V, t, "mixed")
+    assert np.allclose(mm[inner], h**2)
+    assert np.allclose(weak[inner] / mm[inner, None], N[inner])
+
+
+def test_weak_mean_curvature_error_falls_where_pointwise_does_not():
+    errs = []
+    for n in (4, 8, 16):
+        V, F = ddg.criss_cross_cylinder(n)
+        errs.append(ddg.weak_mean_curvature_error(V, F, ddg.Cylinder())["norm"])
+    errs = np.array(errs)
+    assert (np.diff(errs) < 0).all()
+    assert np.log2(errs[1] / errs[2]) > 0.8
