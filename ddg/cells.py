@@ -45,6 +45,7 @@ from __future__ import annotations
 import numpy as np
 
 from .errors import MeshError
+from .geometry import _mesh
 from .mesh import Topology, _listing, as_faces, as_vertices
 
 __all__ = [
@@ -59,13 +60,6 @@ __all__ = [
 
 #: The three kinds of averaging cell, as accepted by :func:`ddg.vertex_areas`.
 CELL_KINDS = ("barycentric", "voronoi", "mixed")
-
-
-def _mesh(V, F):
-    if isinstance(F, Topology):
-        return as_vertices(V, F.n_vertices), F.F
-    V = as_vertices(V)
-    return V, as_faces(F, V.shape[0])
 
 
 def _check_kind(kind):
@@ -93,7 +87,7 @@ def face_barycenters(V, F) -> np.ndarray:
     >>> cells.face_barycenters(V, [[0, 1, 2]])
     array([[1., 1., 0.]])
     """
-    V, F = _mesh(V, F)
+    V, F, _ = _mesh(V, F)
     return V[F].mean(axis=1)
 
 
@@ -132,7 +126,7 @@ def face_circumcenters(V, F) -> np.ndarray:
     >>> cells.face_circumcenters(V, [[0, 1, 2]])  # midpoint of the hypotenuse
     array([[1., 1., 0.]])
     """
-    V, F = _mesh(V, F)
+    V, F, _ = _mesh(V, F)
     X = V[F]
     a = X[:, 1] - X[:, 0]
     b = X[:, 2] - X[:, 0]
@@ -171,7 +165,7 @@ def face_cell_centers(V, F, kind: str = "mixed") -> np.ndarray:
         On zero-area faces for ``"voronoi"`` and ``"mixed"``.
     """
     _check_kind(kind)
-    V, F = _mesh(V, F)
+    V, F, _ = _mesh(V, F)
     if kind == "barycentric":
         return face_barycenters(V, F)
     C = face_circumcenters(V, F)
@@ -204,7 +198,7 @@ def corner_cell_pieces(V, F, kind: str = "mixed") -> np.ndarray:
         ``p_f`` lies inside the triangle. Its signed area (:func:`polygon_area` with the
         face normal) is the corner's share of :func:`ddg.vertex_areas` of that ``kind``.
     """
-    V, F = _mesh(V, F)
+    V, F, _ = _mesh(V, F)
     P = face_cell_centers(V, F, kind)
     X = V[F]
     Q = np.empty(F.shape + (4, 3))

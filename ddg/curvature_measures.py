@@ -53,6 +53,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .convergence import closest_points_on_mesh
 from .errors import MeshError
 from .geometry import (
     _mesh,
@@ -488,33 +489,6 @@ def offset_volume_bounds(V, F, eps, subdivisions: int = 4):
     return out[0], out[1]
 
 
-def _distances_to_surface(P, V, F, edges):
-    """Distance from each point (k, 3) to the triangle mesh ``(V, F)`` with unique ``edges``.
-
-    The closest point of a triangle is inside it (then the distance is the distance to its
-    plane) or on one of its edges; all terms are matrix products over (points x elements).
-    """
-    A, B, C = V[F[:, 0]], V[F[:, 1]], V[F[:, 2]]
-    AB, AC = B - A, C - A
-    n = np.cross(AB, AC)
-    nn = np.einsum("fi,fi->f", n, n)
-    # projection onto the plane = A + s AB + t AC, s = ((P-A) x AC).n/|n|^2, t = (AB x (P-A)).n/|n|^2
-    ws, wt = np.cross(AC, n), np.cross(n, AB)
-    s = (P @ ws.T - np.einsum("fi,fi->f", A, ws)) / nn
-    t = (P @ wt.T - np.einsum("fi,fi->f", A, wt)) / nn
-    plane = np.abs(P @ n.T - np.einsum("fi,fi->f", A, n)) / np.sqrt(nn)
-    inside = (s >= 0) & (t >= 0) & (s + t <= 1)
-    best = np.where(inside, plane, np.inf).min(axis=1)
-    a, b = V[edges[:, 0]], V[edges[:, 1]]
-    ab = b - a
-    ab2 = np.einsum("ei,ei->e", ab, ab)
-    pa = P @ ab.T - np.einsum("ei,ei->e", a, ab)          # (P - a).ab
-    u = np.clip(pa / ab2, 0.0, 1.0)
-    P2 = np.einsum("ki,ki->k", P, P)[:, None]
-    d2 = P2 - 2 * P @ a.T + np.einsum("ei,ei->e", a, a) - 2 * u * pa + u * u * ab2
-    return np.minimum(best, np.sqrt(np.maximum(d2.min(axis=1), 0.0)))
-
-
 def offset_volume_monte_carlo(V, F, eps, n_samples: int = 200_000, seed: int = 0):
     r"""Monte Carlo estimate of the :math:`\varepsilon`-offset volume of a convex polytope.
 
@@ -557,7 +531,7 @@ def offset_volume_monte_carlo(V, F, eps, n_samples: int = 200_000, seed: int = 0
         near = np.zeros(k, dtype=bool)
         shell = np.flatnonzero((s > 0) & (s <= eps))
         if shell.size:
-            near[shell] = _distances_to_surface(X[shell], V, F, topo.edges) <= eps
+            near[shell] = closest_points_on_mesh(X[shell], V, topo)[2] <= eps
         hits += int((inside | near).sum())
     p = hits / n_samples
     return box * p, box * np.sqrt(p * (1 - p) / n_samples)
