@@ -98,7 +98,15 @@ def exercise(name: str, title: str, chapter: str) -> Exercise:
 
 def _load_all() -> None:
     from . import (  # noqa: F401  (registration side effects)
-        conventions, convergence, curvature, functions, laplace, meshes, normals, surfaces, warmup,
+        conventions,
+        convergence,
+        curvature,
+        functions,
+        laplace,
+        meshes,
+        normals,
+        surfaces,
+        warmup,
     )
 
 

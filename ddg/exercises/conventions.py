@@ -23,11 +23,19 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import exercise
 from ..curvature import gaussian_curvature
 from ..mesh import Topology
-from ..shapes import (cylinder, genus_surface, grid, icosphere, octahedron, tetrahedron,
-                      torus)
+from ..shapes import (
+    cylinder,
+    genus_surface,
+    grid,
+    icosphere,
+    octahedron,
+    tetrahedron,
+    torus,
+)
+from . import exercise
+from ._calls import call_on_copies
 
 __all__: list[str] = []
 
@@ -37,15 +45,6 @@ CHAPTER = "Notation and conventions"
 # --------------------------------------------------------------------------------------
 # helpers (also used by :mod:`ddg.exercises.warmup`)
 # --------------------------------------------------------------------------------------
-
-def _copies(*arrays):
-    return tuple(np.array(a, copy=True) for a in arrays)
-
-
-def _unchanged(originals, copies):
-    if not all(np.array_equal(a, b) for a, b in zip(originals, copies)):
-        raise AssertionError("your function modified its input; work on copies.")
-
 
 def _as_array(out, shape, what, integer=False):
     """The reader's result as an array of the expected shape (finite floats or integers)."""
@@ -70,9 +69,7 @@ def _as_array(out, shape, what, integer=False):
 
 def _call_vf(fn, V, F, shape, what):
     """Call ``fn(V, F)`` on copies; check the input is unchanged and the result's shape."""
-    Vc, Fc = _copies(V, F)
-    out = fn(Vc, Fc)
-    _unchanged((V, F), (Vc, Fc))
+    out = call_on_copies(fn, V, F)
     return _as_array(out, shape, what)
 
 
@@ -125,9 +122,7 @@ _HE_HINT = ("f, c = divmod(h, 3); the halfedge opposite corner c runs from F[f, 
 
 
 def _call_he(fn, F, h):
-    Fc, hc = _copies(F, h)
-    out = fn(Fc, hc)
-    _unchanged((F, h), (Fc, hc))
+    out = call_on_copies(fn, F, h)
     if not (isinstance(out, (tuple, list)) and len(out) == 2):
         raise AssertionError("return a pair (origin, tip) of two arrays.")
     return (_as_array(out[0], h.shape, "origin", integer=True),
@@ -205,9 +200,7 @@ _FLAP_HINT = ("one row per undirected edge (i, j), i < j, rows sorted by (i, j);
 
 
 def _call_flaps(fn, F, n_e):
-    (Fc,) = _copies(F)
-    out = fn(Fc)
-    _unchanged((F,), (Fc,))
+    out = call_on_copies(fn, F)
     return _as_array(out, (n_e, 4), "edge flaps", integer=True)
 
 
@@ -278,9 +271,7 @@ _ORIENT_HINT = ("collect the 3m directed halfedges (F[:, 0] → F[:, 1], F[:, 1]
 
 
 def _call_orient(fn, F, what):
-    (Fc,) = _copies(F)
-    out = fn(Fc)
-    _unchanged((F,), (Fc,))
+    out = call_on_copies(fn, F)
     if not isinstance(out, (bool, np.bool_)):
         raise AssertionError(f"{what}: return True or False, got {type(out).__name__}.")
     return bool(out)

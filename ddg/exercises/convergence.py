@@ -22,13 +22,20 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import exercise
 from ..convergence import hausdorff_distance, normal_deviation
 from ..geometry import surface_area
 from ..mesh import Topology
 from ..operators import cotan_laplacian
-from ..shapes import (Cylinder, Sphere, Torus, criss_cross_cylinder, icosphere, schwarz_lantern,
-                      torus)
+from ..shapes import (
+    Cylinder,
+    Sphere,
+    Torus,
+    criss_cross_cylinder,
+    icosphere,
+    schwarz_lantern,
+    torus,
+)
+from . import exercise
 from .normals import _call, _close
 
 __all__: list[str] = []

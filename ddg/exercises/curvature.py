@@ -23,12 +23,30 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import exercise
-from ..curvature import angle_defect, boundary_geodesic_curvature, curve_curvature, mean_curvature_normal
-from ..curvature_measures import convex_hull_mesh, edge_mean_curvature, enclosed_volume, offset_volume_bounds
+from ..curvature import (
+    angle_defect,
+    boundary_geodesic_curvature,
+    curve_curvature,
+    mean_curvature_normal,
+)
+from ..curvature_measures import (
+    convex_hull_mesh,
+    edge_mean_curvature,
+    enclosed_volume,
+    offset_volume_bounds,
+)
 from ..geometry import surface_area
 from ..mesh import Topology
-from ..shapes import cylinder, genus_surface, grid, icosahedron, icosphere, tetrahedron, torus
+from ..shapes import (
+    cylinder,
+    genus_surface,
+    grid,
+    icosahedron,
+    icosphere,
+    tetrahedron,
+    torus,
+)
+from . import exercise
 from .normals import _call, _close, _height_field, _hinge, _noisy_sphere, cube
 
 __all__: list[str] = []

@@ -26,7 +26,6 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from . import exercise
 from ..geometry import face_areas, face_normals, surface_area
 from ..operators import (
     barycentric_coordinates,
@@ -35,7 +34,10 @@ from ..operators import (
     hat_function_gradients,
 )
 from ..shapes import grid, torus
-from ._samples import height_field as _hf, noisy_sphere as _noisy_sphere
+from . import exercise
+from ._calls import call_on_copies
+from ._samples import height_field as _hf
+from ._samples import noisy_sphere as _noisy_sphere
 
 __all__: list[str] = []
 
@@ -45,15 +47,6 @@ CHAPTER = "Functions on meshes and their gradients"
 # --------------------------------------------------------------------------------------
 # helpers
 # --------------------------------------------------------------------------------------
-
-def _copies(*arrays):
-    return [a.copy() for a in arrays]
-
-
-def _unchanged(originals, copies):
-    if not all(np.array_equal(a, b) for a, b in zip(originals, copies)):
-        raise AssertionError("your function modified one of its inputs; work on copies.")
-
 
 def _as_result(out, shape, what="the result"):
     out = np.asarray(out, dtype=float)
@@ -100,9 +93,7 @@ ex = exercise("barycentric-coordinates", "barycentric coordinates as ratios of s
 
 
 def _bary_call(fn, V, F, faces, points):
-    args = _copies(V, F, faces, points)
-    out = fn(*args)
-    _unchanged((V, F, faces, points), args)
+    out = call_on_copies(fn, V, F, faces, points)
     return _as_result(out, (len(faces), 3), "the coordinates")
 
 
@@ -173,9 +164,7 @@ ex = exercise("hat-gradients", "gradients of the hat functions, (x_k − x_j)^�
 
 
 def _vf_call(fn, V, F, shape):
-    args = _copies(V, F)
-    out = fn(*args)
-    _unchanged((V, F), args)
+    out = call_on_copies(fn, V, F)
     return _as_result(out, shape)
 
 
@@ -243,9 +232,7 @@ ex = exercise("face-gradient", "the gradient of a piecewise-linear function on e
 
 
 def _fg_call(fn, V, F, f):
-    args = _copies(V, F, f)
-    out = fn(*args)
-    _unchanged((V, F, f), args)
+    out = call_on_copies(fn, V, F, f)
     return _as_result(out, (len(F), 3), "the face gradients")
 
 
@@ -296,9 +283,7 @@ ex = exercise("gradient-operator", "the gradient as a sparse (3m, n) matrix in i
 
 
 def _G_call(fn, V, F):
-    args = _copies(V, F)
-    G = fn(*args)
-    _unchanged((V, F), args)
+    G = call_on_copies(fn, V, F)
     if not sp.issparse(G):
         raise AssertionError(f"expected a scipy.sparse matrix, got {type(G).__name__}.")
     G = sp.csr_matrix(G, dtype=float)
@@ -360,9 +345,7 @@ ex = exercise("dirichlet-energy", "the Dirichlet energy ½∫|∇f|² of a piece
 
 
 def _E_call(fn, V, F, f):
-    args = _copies(V, F, f)
-    out = fn(*args)
-    _unchanged((V, F, f), args)
+    out = call_on_copies(fn, V, F, f)
     try:
         e = float(np.asarray(out, dtype=float).reshape(()))
     except (TypeError, ValueError):

@@ -26,12 +26,20 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from . import exercise
 from ..geometry import vertex_areas
 from ..mesh import Topology
-from ..operators import ImplicitDiffusion, cotan_laplacian, cotan_weights, laplace_beltrami, uniform_laplacian
+from ..operators import (
+    ImplicitDiffusion,
+    cotan_laplacian,
+    cotan_weights,
+    laplace_beltrami,
+    uniform_laplacian,
+)
 from ..shapes import genus_surface, grid, icosphere, torus
-from ._samples import height_field as _hf, noisy_sphere as _noisy_sphere
+from . import exercise
+from ._calls import call_on_copies
+from ._samples import height_field as _hf
+from ._samples import noisy_sphere as _noisy_sphere
 
 __all__: list[str] = []
 
@@ -54,12 +62,7 @@ def _dense(A, shape, what):
 
 def _call(fn, *args):
     """Call the reader's function on copies; complain if it modified its inputs."""
-    copies = [np.array(a, copy=True) if isinstance(a, np.ndarray) else a for a in args]
-    out = fn(*copies)
-    for a, c in zip(args, copies):
-        if isinstance(a, np.ndarray) and not np.array_equal(a, c):
-            raise AssertionError("your function modified one of its inputs; work on copies.")
-    return out
+    return call_on_copies(fn, *args)
 
 
 def _vector(out, n, what):

@@ -22,11 +22,28 @@ import itertools
 
 import numpy as np
 
-from . import exercise
-from ..geometry import dihedral_angles, face_normals, surface_area, vertex_areas, vertex_normals
+from ..geometry import (
+    dihedral_angles,
+    face_normals,
+    surface_area,
+    vertex_areas,
+    vertex_normals,
+)
 from ..mesh import Topology
-from ..shapes import Sphere, Torus, cylinder, genus_surface, grid, icosphere, tetrahedron, torus
-from ._samples import height_field as _hf, noisy_sphere as _noisy_sphere
+from ..shapes import (
+    Sphere,
+    Torus,
+    cylinder,
+    genus_surface,
+    grid,
+    icosphere,
+    tetrahedron,
+    torus,
+)
+from . import exercise
+from ._calls import call_on_copies
+from ._samples import height_field as _hf
+from ._samples import noisy_sphere as _noisy_sphere
 
 __all__: list[str] = []
 
@@ -39,10 +56,7 @@ CHAPTER = "Normals and local averaging"
 
 def _call(fn, V, F, shape):
     """Call the reader's function on copies, check the shape and finiteness of the result."""
-    Vc, Fc = V.copy(), F.copy()
-    out = np.asarray(fn(Vc, Fc), dtype=float)
-    if not (np.array_equal(Vc, V) and np.array_equal(Fc, F)):
-        raise AssertionError("your function modified its input V or F; work on copies.")
+    out = np.asarray(call_on_copies(fn, V, F), dtype=float)
     if out.shape != shape:
         raise AssertionError(f"expected an array of shape {shape}, got {out.shape}.")
     if not np.isfinite(out).all():

@@ -24,9 +24,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import exercise
 from .. import surfaces as _surfaces
 from ..surface_tools import surface_fields
+from . import exercise
+from ._calls import call_on_copies
 
 __all__ = ["ellipsoid_area"]
 
@@ -64,11 +65,7 @@ def _params(s, k=12, seed=0):
 
 
 def _call(fn, args, shape, what="the result"):
-    copies = [a.copy() if isinstance(a, np.ndarray) else a for a in args]
-    out = np.asarray(fn(*copies), dtype=float)
-    for a, c in zip(args, copies):
-        if isinstance(a, np.ndarray) and not np.array_equal(a, c):
-            raise AssertionError("your function modified its input arrays; work on copies.")
+    out = np.asarray(call_on_copies(fn, *args), dtype=float)
     if out.shape != shape:
         raise AssertionError(f"expected {what} of shape {shape}, got {out.shape}.")
     if not np.isfinite(out).all():

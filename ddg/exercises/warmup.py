@@ -20,11 +20,12 @@ import itertools
 
 import numpy as np
 
-from . import exercise
-from .conventions import _call_vf, _close, _copies, _unchanged
 from ..geometry import edge_lengths, surface_area
 from ..mesh import Topology
 from ..shapes import cylinder, genus_surface, grid, icosphere, tetrahedron, torus
+from . import exercise
+from ._calls import call_on_copies
+from .conventions import _call_vf, _close
 
 __all__: list[str] = []
 
@@ -50,9 +51,7 @@ _COUNT_HINT = ("n_F = len(F); the vertices are the distinct indices in F; every 
 
 
 def _call_count(fn, F):
-    (Fc,) = _copies(F)
-    out = fn(Fc)
-    _unchanged((F,), (Fc,))
+    out = call_on_copies(fn, F)
     try:
         out = tuple(out)
     except TypeError:
@@ -115,9 +114,7 @@ _AREA_HINT = "A = Σ_T ½ ‖(x_j − x_i) × (x_k − x_i)‖ over the triangle
 
 
 def _call_area(fn, V, F, what):
-    Vc, Fc = _copies(V, F)
-    out = fn(Vc, Fc)
-    _unchanged((V, F), (Vc, Fc))
+    out = call_on_copies(fn, V, F)
     if np.ndim(out) != 0:
         raise AssertionError(f"{what}: return one number, got an array of shape {np.shape(out)}.")
     try:
