@@ -22,6 +22,23 @@ def median_time(fn, V, F, repeat: int) -> float:
     return float(np.median(ts))
 
 
+def interleaved_median_times(fns, V, F, repeat: int) -> list[float]:
+    """Median wall time of every ``fn(V, F)`` in ``fns``, the calls taken in turns.
+
+    One warm-up call each, then ``repeat`` rounds that call every function once, so a
+    slow spell of a shared machine falls on all of them alike and the ratios stay fair.
+    """
+    for fn in fns:
+        fn(V, F)
+    ts = [[] for _ in fns]
+    for _ in range(repeat):
+        for fn, t in zip(fns, ts):
+            t0 = time.perf_counter()
+            fn(V, F)
+            t.append(time.perf_counter() - t0)
+    return [float(np.median(t)) for t in ts]
+
+
 def _status_kib(field: str) -> int:
     with open("/proc/self/status") as fh:
         for line in fh:
@@ -30,8 +47,17 @@ def _status_kib(field: str) -> int:
     raise RuntimeError(f"{field} not in /proc/self/status")
 
 
-def peak_memory_child(fn, npz: str) -> None:
-    """In a fresh process: load the mesh, reset the RSS high-water mark, call, print bytes."""
+def peak_memory_child(fn, npz: str, warm_up: bool = True) -> None:
+    """In a fresh process: load the mesh, reset the RSS high-water mark, call, print bytes.
+
+    One warm-up call on a 320-face icosphere comes first, on both sides, so one-time costs
+    (loading compiled kernels, first-use allocations of the libraries) are not counted as
+    the memory of the computation. Pass ``warm_up=False`` when the caller has warmed up.
+    """
+    import ddg
+
+    if warm_up:
+        fn(*ddg.icosphere(2))
     data = np.load(npz)
     V, F = np.ascontiguousarray(data["V"]), np.ascontiguousarray(data["F"])
     with open("/proc/self/clear_refs", "w") as fh:  # Linux >= 4.0: reset VmHWM
@@ -56,7 +82,9 @@ def machine() -> dict:
             cpu = next(ln.split(":", 1)[1].strip() for ln in fh if ln.startswith("model name"))
     except (OSError, StopIteration):
         pass
+    import numba
+
     import ddg
 
     return dict(cpu=cpu, cores=os.cpu_count(), python=platform.python_version(), numpy=np.__version__,
-                ddg_threads=ddg.geometry._threads(), date=time.strftime("%Y-%m-%d"))
+                numba=numba.__version__, ddg_threads=ddg.geometry._threads(), date=time.strftime("%Y-%m-%d"))

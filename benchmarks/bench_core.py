@@ -10,10 +10,11 @@ Measures, on icospheres of 20 480, 327 680 and 1 310 720 faces:
   (Meyer's mixed area; igl also assembles the sparse diagonal);
 * ``vertex_normals`` with area / angle / uniform weights vs ``igl.per_vertex_normals``.
 
-Times are medians of ``--repeat`` runs (default 7) in this process; peak memory is the
-growth of the resident set size of a fresh subprocess that loads the mesh from an
-``.npz`` file, resets its high-water mark (``/proc/self/clear_refs``) and makes one call,
-so C++ allocations count too (Linux only).
+Times are medians of ``--repeat`` runs (default 9) in this process, ddg and libigl called
+in turns; peak memory is the growth of the resident set size of a fresh subprocess that
+makes one warm-up call on a 320-face mesh, loads the mesh from an ``.npz`` file, resets its
+high-water mark (``/proc/self/clear_refs``) and makes one call, so C++ allocations count
+too (Linux only).
 
 Run::
 
@@ -38,7 +39,7 @@ sys.path.insert(0, str(HERE.parent))
 sys.path.insert(0, str(HERE))
 
 import ddg  # noqa: E402
-from _common import machine, median_time, peak_memory, peak_memory_child  # noqa: E402
+from _common import interleaved_median_times, machine, peak_memory, peak_memory_child  # noqa: E402
 
 
 def cases():
@@ -69,7 +70,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--sizes", type=int, nargs="+", default=[5, 7, 8],
                     help="icosphere subdivision levels (5: 20k faces, 7: 328k, 8: 1.3M)")
-    ap.add_argument("--repeat", type=int, default=7)
+    ap.add_argument("--repeat", type=int, default=9)
     ap.add_argument("--out", default=str(HERE / "results" / "core.md"))
     ap.add_argument("--memory-child", nargs=3, metavar=("NPZ", "CASE", "SIDE"), help=argparse.SUPPRESS)
     args = ap.parse_args()
@@ -86,8 +87,7 @@ def main() -> None:
         npz = os.path.join(tmp, f"ico{s}.npz")
         np.savez(npz, V=V, F=F)
         for ci, (dname, dfn, iname, ifn) in enumerate(cases()):
-            td = median_time(dfn, V, F, args.repeat)
-            ti = median_time(ifn, V, F, args.repeat)
+            td, ti = interleaved_median_times([dfn, ifn], V, F, args.repeat)
             md = peak_memory(__file__, npz, ci, 0)
             mi = peak_memory(__file__, npz, ci, 1)
             rows.append(dict(faces=len(F), ddg=dname, igl=iname, t_ddg=td, t_igl=ti, ratio=td / ti,
@@ -102,11 +102,12 @@ def main() -> None:
         "# Mesh core vs libigl",
         "",
         "Written by `benchmarks/bench_core.py` (median of "
-        f"{args.repeat} runs in one process; peak = growth of the resident set of a fresh process "
-        "over one call, outputs included).",
+        f"{args.repeat} runs in one process, ddg and libigl called in turns; "
+        "peak = growth of the resident set of a fresh process "
+        "over one call after a warm-up call on a 320-face mesh, outputs included).",
         "",
-        f"Machine: {meta['cpu']}, {meta['cores']} cores; Python {meta['python']}, NumPy {meta['numpy']}, "
-        f"libigl {meta['igl']}; ddg per-face kernels on {meta['ddg_threads']} threads. {meta['date']}.",
+        f"Machine: {meta['cpu']}, {meta['cores']} cores; Python {meta['python']}, NumPy {meta['numpy']}, Numba {meta['numba']}, "
+        f"libigl {meta['igl']}; ddg kernels on {meta['ddg_threads']} threads. {meta['date']}.",
         "",
         "| faces | ddg | time (ms) | libigl | time (ms) | ratio ddg/igl | peak MB ddg | peak MB igl |",
         "| ---: | --- | ---: | --- | ---: | ---: | ---: | ---: |",

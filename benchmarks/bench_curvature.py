@@ -36,7 +36,7 @@ sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(ROOT / "tests"))
 
 import ddg  # noqa: E402
-from _common import machine, median_time  # noqa: E402
+from _common import interleaved_median_times, machine  # noqa: E402
 
 
 def timing(sizes, repeat):
@@ -60,7 +60,7 @@ def timing(sizes, repeat):
         V, F = ddg.icosphere(s)
         for dn, df, iname, ifn in cases:
             rep = repeat if not iname.startswith("igl.principal") else 5
-            td, ti = median_time(df, V, F, rep), median_time(ifn, V, F, rep)
+            td, ti = interleaved_median_times([df, ifn], V, F, rep)
             rows.append(dict(faces=len(F), ddg=dn, igl=iname, t_ddg=td, t_igl=ti))
             print(f"{len(F):>8} {dn:<32} {td * 1e3:9.1f} ms   {iname:<28} {ti * 1e3:9.1f} ms   ratio {td / ti:5.2f}",
                   flush=True)
@@ -130,8 +130,8 @@ def main() -> None:
     meta = dict(machine(), igl=version("libigl"), trimesh=version("trimesh"), repeat=args.repeat)
     L = ["# Discrete curvatures", "",
          f"Written by `benchmarks/bench_curvature.py`. Machine: {meta['cpu']}, {meta['cores']} cores; "
-         f"NumPy {meta['numpy']}, libigl {meta['igl']}, trimesh {meta['trimesh']}; {meta['date']}.", "",
-         f"## Timing (median of {args.repeat} runs; igl.principal_curvature: 5)", "",
+         f"NumPy {meta['numpy']}, Numba {meta['numba']}, libigl {meta['igl']}, trimesh {meta['trimesh']}; {meta['date']}.", "",
+         f"## Timing (median of {args.repeat} runs, ddg and libigl in turns; igl.principal_curvature: 5)", "",
          "| faces | ddg | ms | libigl | ms | ratio |", "| ---: | --- | ---: | --- | ---: | ---: |"]
     for r in t_rows:
         L.append(f"| {r['faces']} | `{r['ddg']}` | {r['t_ddg'] * 1e3:.1f} | `{r['igl']}` | {r['t_igl'] * 1e3:.1f} | "

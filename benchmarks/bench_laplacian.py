@@ -38,7 +38,7 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(HERE))
 
 import ddg  # noqa: E402
-from _common import machine, median_time, peak_memory, peak_memory_child  # noqa: E402
+from _common import interleaved_median_times, machine, median_time, peak_memory, peak_memory_child  # noqa: E402
 
 
 def cases():
@@ -75,6 +75,8 @@ def memory_child(npz: str, case: int) -> None:
         topo = ddg.Topology(data["F"])
         ddg.cotan_laplacian(data["V"], topo)  # the pattern is cached: measure re-assembly
         fn = lambda V, F: ddg.cotan_laplacian(V, topo)  # noqa: E731
+        peak_memory_child(fn, npz, warm_up=False)
+        return
     peak_memory_child(fn, npz)
 
 
@@ -122,11 +124,15 @@ def main() -> None:
         topo = ddg.Topology(F, len(V))
         ddg.cotan_laplacian(V, topo)
         res = {}
-        for ci, (name, fn) in enumerate(cases()):
-            if fn is None:
-                fn = lambda V, F: ddg.cotan_laplacian(V, topo)  # noqa: E731
-            rep = args.repeat if not name.startswith("robust") or len(F) < 400_000 else 5
-            t = median_time(fn, V, F, rep)
+        fns = [fn if fn is not None else (lambda V, F: ddg.cotan_laplacian(V, topo)) for _, fn in cases()]
+        # everything but robust-laplacian (10-40x slower) in turns, so ratios share conditions
+        fast = [ci for ci, (name, _) in enumerate(cases()) if not name.startswith("robust")]
+        times = dict(zip(fast, interleaved_median_times([fns[ci] for ci in fast], V, F, args.repeat)))
+        for ci, (name, _) in enumerate(cases()):
+            if ci in times:
+                t = times[ci]
+            else:
+                t = median_time(fns[ci], V, F, args.repeat if len(F) < 400_000 else 5)
             mem = peak_memory(__file__, npz, ci, 0)
             res[name] = (t, mem)
             print(f"{mname:<14} {len(F):>8} {name:<34} {t * 1e3:9.2f} ms  peak {mem / 2**20:8.1f} MB", flush=True)
@@ -137,9 +143,12 @@ def main() -> None:
                 robust_laplacian=version("robust_laplacian"), scipy=version("scipy"), repeat=args.repeat)
     names = [c[0] for c in cases()]
     lines = ["# Cotan Laplacian and mass matrix vs libigl, gpytoolbox, robust-laplacian", "",
-             f"Written by `benchmarks/bench_laplacian.py`: median of {args.repeat} runs in one process; "
-             "peak = growth of the resident set of a fresh process over one call.", "",
+             f"Written by `benchmarks/bench_laplacian.py`: median of {args.repeat} runs in one process, the "
+             "functions called in turns (robust-laplacian on its own); "
+             "peak = growth of the resident set of a fresh process over one call "
+             "after a warm-up call on a 320-face mesh.", "",
              f"Machine: {meta['cpu']}, {meta['cores']} cores; Python {meta['python']}, NumPy {meta['numpy']}, "
+             f"Numba {meta['numba']}, "
              f"SciPy {meta['scipy']}, libigl {meta['igl']}, gpytoolbox {meta['gpytoolbox']}, "
              f"robust-laplacian {meta['robust_laplacian']}; ddg kernels on {meta['ddg_threads']} threads. {meta['date']}.",
              "", "## Assembly: time in ms (peak MB)", "",

@@ -37,7 +37,10 @@ module                           chapter
 :mod:`ddg.exercises`             the exercise checker
 ===============================  ============================================================
 
-Everything listed in ``__all__`` is importable from ``ddg`` directly.
+Everything listed in ``__all__`` is importable from ``ddg`` directly. The innermost loops
+over faces (areas, normals, corner angles, the cotan assembly) are compiled with Numba in
+the private module ``ddg._kernels``; the public functions check their input first.
+Large meshes use ``DDG_NUM_THREADS`` threads (default: the number of cores, at most 8).
 """
 
 from .cells import (

@@ -24,10 +24,12 @@ function                   lives on    units
 from __future__ import annotations
 
 import os
+import threading
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
+from . import _kernels
 from .errors import MeshError
 from .mesh import Topology, _listing, as_faces, as_vertices
 
@@ -45,20 +47,22 @@ __all__ = [
     "vertex_normals",
 ]
 
-_CHUNK = 16384  # faces per block: keeps temporaries in cache on large meshes
+_PARALLEL_MIN = 65536  # faces; smaller meshes run on one thread
 
 
 def _mesh(V, F, need_topology: bool = False):
     """Validate the cheap preconditions and return ``(V, F, topo)``.
 
-    ``topo`` is the given Topology, a new one when ``need_topology``, or ``None``.
+    ``V`` comes back C-contiguous float64 and ``F`` C-contiguous int64, as the compiled
+    kernels of :mod:`ddg._kernels` take them. ``topo`` is the given Topology, a new one
+    when ``need_topology``, or ``None``.
     """
     if isinstance(F, Topology):
         topo = F
         V = as_vertices(V, topo.n_vertices)
-        return V, topo.F, topo
-    V = as_vertices(V)
-    F = as_faces(F, V.shape[0])
+        return np.ascontiguousarray(V), topo.F, topo
+    V = np.ascontiguousarray(as_vertices(V))
+    F = np.ascontiguousarray(as_faces(F, V.shape[0]))
     topo = Topology(F, V.shape[0]) if need_topology else None
     return V, F, topo
 
@@ -67,7 +71,13 @@ def _threads() -> int:
     """Worker threads for per-face kernels: ``DDG_NUM_THREADS`` or the number of cores."""
     env = os.environ.get("DDG_NUM_THREADS")
     if env:
-        return max(1, int(env))
+        try:
+            workers = int(env)
+        except ValueError:
+            raise ValueError(f"DDG_NUM_THREADS must be a positive integer, got {env!r}") from None
+        if workers < 1:
+            raise ValueError(f"DDG_NUM_THREADS must be a positive integer, got {env!r}")
+        return workers
     return max(1, min(os.cpu_count() or 1, 8))
 
 
@@ -75,37 +85,74 @@ _POOL: ThreadPoolExecutor | None = None
 
 
 def _run_blocks(kernel, m: int) -> None:
-    """Call ``kernel(lo, hi)`` on blocks of ``_CHUNK`` faces, on threads for large meshes.
+    """Call ``kernel(lo, hi)`` on contiguous blocks of the ``m`` faces, on several threads.
 
-    NumPy releases the GIL inside ``take`` and arithmetic ufuncs, so blocks of a large
-    mesh run in parallel; each block writes its own rows of preallocated outputs.
+    The compiled kernels release the GIL, so on a large mesh the blocks run in parallel;
+    each writes its own rows of preallocated outputs, so the result does not depend on the
+    number of threads. The calling thread works too: it and ``workers - 1`` helpers take
+    blocks (about four per thread) from one queue until none is left, so a helper that
+    starts late, or a core busy with something else, only means fewer blocks for it, never
+    waiting for it. Meshes below ``_PARALLEL_MIN`` faces run in one call.
     """
     global _POOL
-    blocks = [(lo, min(lo + _CHUNK, m)) for lo in range(0, m, _CHUNK)]
     workers = _threads()
-    if workers == 1 or len(blocks) < 4:
-        for lo, hi in blocks:
-            kernel(lo, hi)
+    if workers == 1 or m < _PARALLEL_MIN:
+        kernel(0, m)
         return
-    if _POOL is None or _POOL._max_workers != workers:
-        _POOL = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="ddg")
-    for fut in [_POOL.submit(kernel, lo, hi) for lo, hi in blocks]:
-        fut.result()
+    n_blocks = min(4 * workers, -(-m // (_PARALLEL_MIN // 4)))
+    cuts = np.linspace(0, m, n_blocks + 1).astype(np.int64).tolist()
+    queue = iter(range(n_blocks))
+    lock = threading.Lock()
+    all_done = threading.Condition(lock)
+    state = {"done": 0, "error": None}
+
+    def work():
+        while True:
+            with lock:
+                b = next(queue, None)
+            if b is None:
+                return
+            try:
+                kernel(cuts[b], cuts[b + 1])
+            except BaseException as exc:  # re-raised in the calling thread
+                state["error"] = exc
+            with all_done:
+                state["done"] += 1
+                if state["done"] == n_blocks:
+                    all_done.notify_all()
+
+    if _POOL is None or _POOL._max_workers != workers - 1:
+        _POOL = ThreadPoolExecutor(max_workers=workers - 1, thread_name_prefix="ddg")
+    for _ in range(workers - 1):
+        _POOL.submit(work)
+    work()
+    with all_done:  # only blocks a helper has taken can still be running
+        while state["done"] < n_blocks:
+            all_done.wait()
+    if state["error"] is not None:
+        raise state["error"]
 
 
-def _face_quantities(V, F, *, cross=False, dots=False, sqlen=False):
-    """Per-face ``2 A_f`` and, on request, the cross product, corner dots, squared lengths.
+_NONE = np.empty((0, 3))
 
-    One pass over the faces in blocks of ``_CHUNK``; coordinates are gathered from the
-    transposed positions with 1-D ``take`` (several times faster than row indexing).
+
+def _face_quantities(V, F, *, cross=False, dots=False, sqlen=False, unit=False):
+    r"""Per-face ``2 A_f`` and, on request, the cross product, corner dots, squared lengths.
+
+    One compiled pass over the faces (:func:`ddg._kernels.face_kernel`), split over
+    threads on large meshes. ``V`` and ``F`` as returned by :func:`_mesh`.
 
     Returns a dict with ``"dbl"`` (m,) = ``2 A_f`` and, as requested, ``"cross"``
-    (m, 3) = :math:`(x_j - x_i) \times (x_k - x_i)`, ``"dots"`` (m, 3) = the dot product
+    (m, 3) = :math:`(x_j - x_i) \times (x_k - x_i)` (with ``unit``, divided by ``2 A_f``:
+    the face normal, except on zero-area faces), ``"dots"`` (m, 3) = the dot product
     of the two edges leaving each corner, ``"sqlen"`` (m, 3) = squared length of the edge
     opposite each corner.
     """
     m = F.shape[0]
-    Vt = np.ascontiguousarray(V.T)
+    V = np.ascontiguousarray(V, dtype=np.float64)
+    F = np.ascontiguousarray(F, dtype=np.int64)
+    if not (cross or dots or sqlen):
+        return {"dbl": _scaled_areas(V, F, 1.0)}
     out = {"dbl": np.empty(m)}
     if cross:
         out["cross"] = np.empty((m, 3))
@@ -113,55 +160,23 @@ def _face_quantities(V, F, *, cross=False, dots=False, sqlen=False):
         out["dots"] = np.empty((m, 3))
     if sqlen:
         out["sqlen"] = np.empty((m, 3))
-    need_e0 = dots or sqlen
+    args = (out["dbl"], out.get("cross", _NONE), out.get("dots", _NONE), out.get("sqlen", _NONE))
 
     def kernel(lo, hi):
-        f = F[lo:hi]
-        i, j, k = f[:, 0], f[:, 1], f[:, 2]
-        # edges opposite each corner: e0 = x_k - x_j, e1 = x_k - x_i (= -e_1), e2 = x_j - x_i
-        a, b, e0 = [], [], []
-        for d in range(3):
-            c = Vt[d]
-            xi, xj, xk = c.take(i), c.take(j), c.take(k)
-            if need_e0:
-                e0.append(xk - xj)
-            xj -= xi
-            xk -= xi
-            a.append(xj)  # x_j - x_i
-            b.append(xk)  # x_k - x_i
-        ax, ay, az = a
-        bx, by, bz = b
-        nx = ay * bz
-        nx -= az * by
-        ny = az * bx
-        ny -= ax * bz
-        nz = ax * by
-        nz -= ay * bx
-        if cross:
-            C = out["cross"]
-            C[lo:hi, 0], C[lo:hi, 1], C[lo:hi, 2] = nx, ny, nz
-        nx *= nx
-        ny *= ny
-        nz *= nz
-        nx += ny
-        nx += nz
-        np.sqrt(nx, out=out["dbl"][lo:hi])
-        if need_e0:
-            ab = ax * bx + ay * by + az * bz            # corner i: (x_j - x_i).(x_k - x_i)
-            a0 = ax * e0[0] + ay * e0[1] + az * e0[2]    # (x_j - x_i).(x_k - x_j)
-            b0 = bx * e0[0] + by * e0[1] + bz * e0[2]    # (x_k - x_i).(x_k - x_j)
-            if dots:
-                D = out["dots"]
-                D[lo:hi, 0] = ab
-                D[lo:hi, 1] = -a0   # corner j: (x_k - x_j).(x_i - x_j)
-                D[lo:hi, 2] = b0    # corner k: (x_i - x_k).(x_j - x_k)
-            if sqlen:
-                L = out["sqlen"]
-                L[lo:hi, 0] = e0[0] * e0[0] + e0[1] * e0[1] + e0[2] * e0[2]
-                L[lo:hi, 1] = bx * bx + by * by + bz * bz
-                L[lo:hi, 2] = ax * ax + ay * ay + az * az
+        _kernels.face_kernel(V, F, lo, hi, unit, *args)
 
     _run_blocks(kernel, m)
+    return out
+
+
+def _scaled_areas(V, F, scale: float) -> np.ndarray:
+    """``scale * 2 A_f`` for every face, shape (m,); ``V``, ``F`` as returned by :func:`_mesh`."""
+    out = np.empty(F.shape[0])
+
+    def kernel(lo, hi):
+        _kernels.scaled_face_areas(V, F, lo, hi, scale, out)
+
+    _run_blocks(kernel, F.shape[0])
     return out
 
 
@@ -196,9 +211,7 @@ def face_areas(V, F) -> np.ndarray:
     array([0.5])
     """
     V, F, _ = _mesh(V, F)
-    A = _face_quantities(V, F)["dbl"]
-    A *= 0.5
-    return A
+    return _scaled_areas(V, F, 0.5)
 
 
 def surface_area(V, F) -> float:
@@ -207,7 +220,7 @@ def surface_area(V, F) -> float:
 
 
 def _zero_area_error(dbl, what: str):
-    bad = np.flatnonzero(dbl == 0)
+    bad = np.flatnonzero(~(dbl > 0))
     return MeshError(f"{what} is undefined on zero-area faces {_listing(bad)}")
 
 
@@ -239,12 +252,10 @@ def face_normals(V, F) -> np.ndarray:
     array([[0., 0., 1.]])
     """
     V, F, _ = _mesh(V, F)
-    q = _face_quantities(V, F, cross=True)
-    dbl, N = q["dbl"], q["cross"]
-    if not (dbl > 0).all():
-        raise _zero_area_error(dbl, "the face normal")
-    N /= dbl[:, None]
-    return N
+    q = _face_quantities(V, F, cross=True, unit=True)
+    if not (q["dbl"] > 0).all():
+        raise _zero_area_error(q["dbl"], "the face normal")
+    return q["cross"]
 
 
 def face_edge_vectors(V, F) -> np.ndarray:
@@ -357,27 +368,12 @@ def vertex_normals(V, F, weighting: str = "angle") -> np.ndarray:
     if weighting not in _WEIGHTINGS:
         raise ValueError(f"weighting must be one of {_WEIGHTINGS}, got {weighting!r}")
     V, F, _ = _mesh(V, F)
-    n = V.shape[0]
-    q = _face_quantities(V, F, cross=True, dots=(weighting == "angle"))
-    dbl, C = q["dbl"], q["cross"]
-    if not (dbl > 0).all():
-        raise _zero_area_error(dbl, "the vertex normal")
-    if weighting != "area":  # the cross product already carries the weight 2|T|
-        C /= dbl[:, None]
-    out = np.empty((n, 3))
-    if weighting == "angle":
-        theta = np.arctan2(dbl[:, None], q["dots"])
-        for d in range(3):
-            out[:, d] = _scatter_corners(F, theta * C[:, d:d + 1], n)
-    else:
-        flat = F.reshape(-1)
-        for d in range(3):
-            out[:, d] = np.bincount(flat, weights=np.repeat(C[:, d], 3), minlength=n)
-    norm = np.sqrt(np.einsum("vi,vi->v", out, out))
-    if not (norm > 0).all():
-        bad = np.flatnonzero(norm == 0)
+    out = np.zeros((V.shape[0], 3))
+    if _kernels.vertex_normal_sums(V, F, _WEIGHTINGS.index(weighting), out):
+        raise _zero_area_error(_face_quantities(V, F)["dbl"], "the vertex normal")
+    if _kernels.normalize_rows(out):
+        bad = np.flatnonzero(~(np.abs(out).sum(axis=1) > 0))
         raise MeshError(f"the {weighting}-weighted vertex normal vanishes at vertices {_listing(bad)}")
-    out /= norm[:, None]
     return out
 
 

@@ -27,6 +27,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
 
+from . import _kernels
 from .errors import MeshError
 
 __all__ = [
@@ -97,7 +98,8 @@ def as_faces(F, n_vertices: int | None = None) -> np.ndarray:
 
     Returns
     -------
-    F : (m, 3) int64 numpy array
+    F : (m, 3) C-contiguous int64 numpy array
+        ``F`` itself when it already is one (no copy).
 
     Raises
     ------
@@ -112,8 +114,8 @@ def as_faces(F, n_vertices: int | None = None) -> np.ndarray:
         raise MeshError("F has no faces")
     if not np.issubdtype(F.dtype, np.integer):
         raise MeshError(f"F must hold integer vertex indices, got dtype {F.dtype}")
-    F = F.astype(np.int64, copy=False)
-    lo, hi = F.min(), F.max()
+    F = np.ascontiguousarray(F, dtype=np.int64)
+    lo, hi = _kernels.index_bounds(F.reshape(-1))  # one pass instead of min() and max()
     if lo < 0 or (n_vertices is not None and hi >= n_vertices):
         bound = n_vertices if n_vertices is not None else "n"
         bad = np.flatnonzero(((F < 0) | (F >= (n_vertices if n_vertices is not None else hi + 1))).any(axis=1))

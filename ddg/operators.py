@@ -23,6 +23,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from . import _kernels
 from .errors import MeshError
 from .geometry import _face_quantities, _mesh, _zero_area_error, vertex_areas
 from .mesh import Topology, _group_halfedges, _listing, as_faces, as_vertices
@@ -203,10 +204,20 @@ def cotan_laplacian(V, F) -> sp.csr_matrix:
     >>> bool(np.allclose(L @ np.ones(len(V)), 0))
     True
     """
-    V, F, edges, he_edge, pat, _ = _edges_of(V, F)
+    if isinstance(F, Topology):  # the cached pattern: one scatter per assembly
+        V, F, edges, he_edge, pat, _ = _edges_of(V, F)
+        cot = _cot_from_quantities(_face_quantities(V, F, dots=True), "the cotan Laplacian")
+        w = 0.5 * np.bincount(he_edge, weights=cot.reshape(-1), minlength=len(edges))
+        return pat.assemble(w)
+    V, F, _ = _mesh(V, F)
+    n = V.shape[0]
     cot = _cot_from_quantities(_face_quantities(V, F, dots=True), "the cotan Laplacian")
-    w = 0.5 * np.bincount(he_edge, weights=cot.reshape(-1), minlength=len(edges))
-    return pat.assemble(w)
+    if 6 * F.shape[0] + n >= 2**31:  # pragma: no cover - int32 indices would overflow
+        return cotan_laplacian(V, Topology(F, n))
+    indptr, indices, data = _kernels.cotan_csr(F, cot, n)
+    L = sp.csr_matrix((data, indices, indptr), shape=(n, n), copy=False)
+    L.has_sorted_indices = True
+    return L
 
 
 def _kahan_double_area(l):

@@ -275,14 +275,95 @@ def test_topology_argument_gives_the_same_results():
 
 
 def test_threaded_blocks_match_serial(monkeypatch):
-    V, F = ddg.icosphere(5)  # 20480 faces: several blocks
-    monkeypatch.setattr(ddg.geometry, "_CHUNK", 1000)
+    V, F = ddg.icosphere(5)  # 20480 faces: split over threads below
+    monkeypatch.setattr(ddg.geometry, "_PARALLEL_MIN", 1000)
     monkeypatch.setenv("DDG_NUM_THREADS", "1")
     serial = _quantities(V, F)
     monkeypatch.setenv("DDG_NUM_THREADS", "3")
     threaded = _quantities(V, F)
     for key in serial:
         assert np.array_equal(serial[key], threaded[key]), key
+
+
+@pytest.mark.parametrize("workers", ["1", "2", "3"])
+def test_compiled_kernels_match_the_numpy_formulas(monkeypatch, workers):
+    """The compiled per-face loops against the formulas written with whole-array NumPy."""
+    monkeypatch.setattr(ddg.geometry, "_PARALLEL_MIN", 100)
+    monkeypatch.setenv("DDG_NUM_THREADS", workers)
+    V, F = ddg.grid(12, 9, "jittered", seed=3)
+    V = np.column_stack([V[:, 0], V[:, 1], 0.3 * np.sin(3 * V[:, 0]) * V[:, 1]])
+    F = np.random.default_rng(4).permutation(F)
+    X = V[F]
+    a, b, e = X[:, 1] - X[:, 0], X[:, 2] - X[:, 0], X[:, 2] - X[:, 1]
+    cr = np.cross(a, b)
+    dbl = np.linalg.norm(cr, axis=1)
+    dots = np.column_stack([(a * b).sum(1), -(a * e).sum(1), (b * e).sum(1)])
+    theta = np.arctan2(dbl[:, None], dots)
+    npf = cr / dbl[:, None]
+
+    def scatter(W):  # (m, 3, 3): vector W[f, c] added to vertex F[f, c]
+        out = np.zeros((len(V), 3))
+        np.add.at(out, F.ravel(), W.reshape(-1, 3))
+        return out / np.linalg.norm(out, axis=1, keepdims=True)
+
+    np.testing.assert_allclose(ddg.face_areas(V, F), dbl / 2, rtol=1e-14)
+    np.testing.assert_allclose(ddg.face_normals(V, F), npf, atol=1e-14)
+    np.testing.assert_allclose(ddg.corner_angles(V, F), theta, atol=1e-14)
+    np.testing.assert_allclose(ddg.corner_cotangents(V, F), dots / dbl[:, None], atol=1e-12)
+    expect = {"uniform": np.repeat(npf[:, None], 3, 1), "area": np.repeat(cr[:, None], 3, 1),
+              "angle": theta[:, :, None] * npf[:, None]}
+    for weighting, W in expect.items():
+        np.testing.assert_allclose(ddg.vertex_normals(V, F, weighting), scatter(W), atol=1e-14)
+    sq = ddg.geometry._face_quantities(V, F, sqlen=True)["sqlen"]
+    np.testing.assert_allclose(sq, np.column_stack([(e * e).sum(1), (b * b).sum(1), (a * a).sum(1)]),
+                               rtol=1e-14)
+
+
+@pytest.mark.parametrize("workers", ["2", "3", "8"])
+def test_blocks_cover_every_face_once_and_errors_reach_the_caller(monkeypatch, workers):
+    import threading
+
+    monkeypatch.setattr(ddg.geometry, "_PARALLEL_MIN", 64)
+    monkeypatch.setenv("DDG_NUM_THREADS", workers)
+    seen = np.zeros(1000, dtype=int)
+    names = set()
+    lock = threading.Lock()
+
+    def kernel(lo, hi):
+        with lock:
+            seen[lo:hi] += 1
+            names.add(threading.current_thread().name)
+
+    ddg.geometry._run_blocks(kernel, 1000)
+    assert (seen == 1).all()
+
+    class HelpersNeverStart:  # a pool whose threads are all busy elsewhere
+        _max_workers = int(workers) - 1
+
+        def submit(self, fn):
+            pass
+
+    monkeypatch.setattr(ddg.geometry, "_POOL", HelpersNeverStart())
+    names.clear()
+    ddg.geometry._run_blocks(kernel, 1000)  # the caller does every block, waits for none
+    assert (seen == 2).all() and names == {threading.current_thread().name}
+    monkeypatch.undo()
+    monkeypatch.setattr(ddg.geometry, "_PARALLEL_MIN", 64)
+    monkeypatch.setenv("DDG_NUM_THREADS", workers)
+
+    def failing(lo, hi):
+        if lo <= 500 < hi:
+            raise RuntimeError("block with face 500")
+
+    with pytest.raises(RuntimeError, match="block with face 500"):
+        ddg.geometry._run_blocks(failing, 1000)
+
+
+@pytest.mark.parametrize("value", ["0", "-2", "two"])
+def test_bad_thread_count_is_named(monkeypatch, value):
+    monkeypatch.setenv("DDG_NUM_THREADS", value)
+    with pytest.raises(ValueError, match="DDG_NUM_THREADS must be a positive integer"):
+        ddg.face_areas(*ddg.icosphere(1))
 
 
 # --------------------------------------------------------------------------------------
@@ -296,6 +377,8 @@ DEGENERATE_F = np.array([[0, 1, 3], [1, 0, 2]])  # face 1 has zero area
 @pytest.mark.parametrize("fn", [
     ddg.face_normals, ddg.corner_cotangents,
     lambda V, F: ddg.vertex_normals(V, F, "angle"),
+    lambda V, F: ddg.vertex_normals(V, F, "area"),
+    lambda V, F: ddg.vertex_normals(V, F, "uniform"),
     lambda V, F: ddg.vertex_areas(V, F, "mixed"),
     lambda V, F: ddg.vertex_areas(V, F, "voronoi"),
     ddg.dihedral_angles,

@@ -33,6 +33,39 @@ def test_regular_tetrahedron_weights():
     assert np.allclose(w, 1 / np.sqrt(3))  # two 60-degree angles: (cot 60 + cot 60) / 2
 
 
+def _cotan_by_definition(V, F):
+    """Dense L_w by the textbook loop: every corner adds cot/2 to the edge opposite it."""
+    n = len(V)
+    L = np.zeros((n, n))
+    for f in F:
+        for c in range(3):
+            o, i, j = f[c], f[(c + 1) % 3], f[(c + 2) % 3]
+            a, b = V[i] - V[o], V[j] - V[o]
+            w = 0.5 * (a @ b) / np.linalg.norm(np.cross(a, b))
+            L[i, j] += w
+            L[j, i] += w
+            L[i, i] -= w
+            L[j, j] -= w
+    return L
+
+
+def test_cotan_assembly_on_awkward_connectivity():
+    """Repeated edges (a non-manifold fin), unreferenced vertices, zero weights, boundaries."""
+    rng = np.random.default_rng(7)
+    V = rng.normal(size=(9, 3))
+    V[:3] = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]  # right angle at 0: weight of (1, 2) is 0
+    F = np.array([[0, 1, 2], [1, 3, 2], [1, 2, 4], [2, 1, 5], [6, 7, 5]])  # edge (1, 2) in 4 faces
+    L = ddg.cotan_laplacian(V, F)  # vertex 8 is in no face: a zero row with its diagonal
+    assert L.has_sorted_indices and L.has_canonical_format
+    np.testing.assert_allclose(L.toarray(), _cotan_by_definition(V, F), atol=1e-13)
+    assert L[8, 8] == 0 and L.indptr[9] - L.indptr[8] == 1
+    # the pattern is structural: the right-angle zero and the isolated diagonal are stored
+    assert L.nnz == len(V) + 2 * len({tuple(sorted(e)) for f in F for e in ((f[0], f[1]), (f[1], f[2]), (f[2], f[0]))})
+    # one right triangle: the zero weight is stored, the row sums vanish exactly
+    L1 = ddg.cotan_laplacian(V[:3], [[0, 1, 2]])
+    assert L1.nnz == 9 and (L1 @ np.ones(3) == 0).all()
+
+
 def test_full_mass_of_one_triangle():
     V = np.array([[0.0, 0, 0], [2, 0, 0], [0, 1, 0]])
     M = _dense(ddg.mass_matrix(V, [[0, 1, 2]], "full"))

@@ -1,0 +1,224 @@
+"""Compiled loops behind the per-face geometry and the cotan assembly (private).
+
+NumPy evaluates a formula such as :math:`\\tfrac12\\lVert (x_j - x_i)\\times(x_k - x_i)\\rVert`
+one array pass at a time (nine gathers, about twenty temporaries) and scatters with a
+single-threaded ``bincount``; libigl runs one fused loop. These kernels are that fused
+loop, compiled by Numba: one pass over the faces per quantity, no temporaries. They take
+validated, C-contiguous ``float64`` positions and ``int64`` faces (the public functions in
+:mod:`ddg.geometry` and :mod:`ddg.operators` check and convert their input first) and
+release the GIL, so :func:`ddg.geometry._face_quantities` runs them on several threads.
+
+The formulas are those of the public functions; each kernel names its caller. Compiled
+code is cached next to this file (or in Numba's user cache when that is read-only), so a
+new process loads it instead of compiling again.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+__all__: list[str] = []
+
+_jit = numba.njit(cache=True, nogil=True)
+
+
+@_jit
+def index_bounds(idx):
+    """``(idx.min(), idx.max())`` of a non-empty 1-D integer array in one pass."""
+    lo = hi = idx[0]
+    for t in range(1, idx.shape[0]):
+        lo = min(lo, idx[t])  # branch-free: the compiler vectorizes both reductions
+        hi = max(hi, idx[t])
+    return lo, hi
+
+
+@_jit
+def _edges_and_cross(V, F, f):
+    """Edges ``a = x_j - x_i``, ``b = x_k - x_i`` of face ``f = (i, j, k)`` and ``a x b``."""
+    i, j, k = F[f, 0], F[f, 1], F[f, 2]
+    xi, yi, zi = V[i, 0], V[i, 1], V[i, 2]
+    ax, ay, az = V[j, 0] - xi, V[j, 1] - yi, V[j, 2] - zi
+    bx, by, bz = V[k, 0] - xi, V[k, 1] - yi, V[k, 2] - zi
+    return ax, ay, az, bx, by, bz, ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+
+
+@_jit
+def scaled_face_areas(V, F, lo, hi, scale, out):
+    """Faces ``lo:hi``: ``out[f] = scale * 2 A_f`` (the areas-only case of ``face_kernel``)."""
+    for f in range(lo, hi):
+        ax, ay, az, bx, by, bz, nx, ny, nz = _edges_and_cross(V, F, f)
+        out[f] = scale * math.sqrt(nx * nx + ny * ny + nz * nz)
+
+
+@_jit
+def face_kernel(V, F, lo, hi, unit, dbl, cross, dots, sqlen):
+    """Faces ``lo:hi``: ``dbl = 2 A_f`` and, when their arrays are not empty, the rest.
+
+    ``cross[f]`` = :math:`(x_j - x_i)\\times(x_k - x_i)`, divided by ``dbl[f]`` when
+    ``unit`` (the face normal; left unscaled on faces with ``dbl[f] == 0``, which the caller
+    rejects); ``dots[f, c]`` = dot product of
+    the two edges leaving corner ``c``; ``sqlen[f, c]`` = squared length of the edge
+    opposite corner ``c`` (see :func:`ddg.geometry._face_quantities`).
+    """
+    want_cross = cross.shape[0] > 0
+    want_dots = dots.shape[0] > 0
+    want_sqlen = sqlen.shape[0] > 0
+    for f in range(lo, hi):
+        ax, ay, az, bx, by, bz, nx, ny, nz = _edges_and_cross(V, F, f)
+        d = math.sqrt(nx * nx + ny * ny + nz * nz)
+        dbl[f] = d
+        if want_cross:
+            if unit and d > 0.0:
+                nx /= d
+                ny /= d
+                nz /= d
+            cross[f, 0], cross[f, 1], cross[f, 2] = nx, ny, nz
+        if want_dots or want_sqlen:
+            ex, ey, ez = bx - ax, by - ay, bz - az  # x_k - x_j
+            if want_dots:
+                dots[f, 0] = ax * bx + ay * by + az * bz           # (x_j - x_i).(x_k - x_i)
+                dots[f, 1] = -(ax * ex + ay * ey + az * ez)        # (x_k - x_j).(x_i - x_j)
+                dots[f, 2] = bx * ex + by * ey + bz * ez           # (x_i - x_k).(x_j - x_k)
+            if want_sqlen:
+                sqlen[f, 0] = ex * ex + ey * ey + ez * ez
+                sqlen[f, 1] = bx * bx + by * by + bz * bz
+                sqlen[f, 2] = ax * ax + ay * ay + az * az
+
+
+@_jit
+def vertex_normal_sums(V, F, mode, out):
+    """``out[v] = sum over faces T at v of alpha_T n_T`` for :func:`ddg.vertex_normals`.
+
+    ``mode`` 0: :math:`\\alpha_T = 1`; 1: :math:`\\alpha_T = 2|T|` (the cross product itself;
+    the factor 2 cancels on normalizing); 2: the angle of ``T`` at ``v``. ``out`` (n, 3) must
+    be zero on entry. Returns the number of faces with zero (or non-finite) area, which are
+    skipped; the caller raises on any.
+    """
+    bad = 0
+    for f in range(F.shape[0]):
+        ax, ay, az, bx, by, bz, nx, ny, nz = _edges_and_cross(V, F, f)
+        d = math.sqrt(nx * nx + ny * ny + nz * nz)
+        if not d > 0.0:
+            bad += 1
+            continue
+        w0 = w1 = w2 = 1.0
+        if mode != 1:
+            nx /= d
+            ny /= d
+            nz /= d
+        if mode == 2:
+            ex, ey, ez = bx - ax, by - ay, bz - az
+            w0 = math.atan2(d, ax * bx + ay * by + az * bz)
+            w1 = math.atan2(d, -(ax * ex + ay * ey + az * ez))
+            w2 = math.atan2(d, bx * ex + by * ey + bz * ez)
+        for c, w in ((0, w0), (1, w1), (2, w2)):
+            v = F[f, c]
+            out[v, 0] += w * nx
+            out[v, 1] += w * ny
+            out[v, 2] += w * nz
+    return bad
+
+
+@_jit
+def normalize_rows(X):
+    """Divide every row of ``X`` (n, 3) by its length in place; return the zero rows' count."""
+    bad = 0
+    for v in range(X.shape[0]):
+        s = math.sqrt(X[v, 0] * X[v, 0] + X[v, 1] * X[v, 1] + X[v, 2] * X[v, 2])
+        if not s > 0.0:
+            bad += 1
+            continue
+        X[v, 0] /= s
+        X[v, 1] /= s
+        X[v, 2] /= s
+    return bad
+
+
+@_jit
+def cotan_csr(F, cot, n):
+    """CSR arrays of the cotan stiffness matrix from faces and corner cotangents.
+
+    ``cot`` (m, 3) holds :math:`\\cot\\theta` at every corner; corner ``c`` of face ``f``
+    adds :math:`\\tfrac12\\cot\\theta` to the entries ``(i, j)`` and ``(j, i)`` of the edge
+    opposite it, eq. (cotan-laplacian); the diagonal is minus the sum of the row's other
+    entries, so ``L_w @ 1 = 0`` up to one rounding per row. Every row holds its diagonal;
+    column indices are sorted and unique. Returns ``(indptr,
+    indices, data)`` as int32, int32, float64 (for :func:`ddg.cotan_laplacian`).
+    """
+    m = F.shape[0]
+    # 1. raw row lengths: two off-diagonal entries per incident face, plus the diagonal
+    start = np.zeros(n + 1, dtype=np.int64)
+    for f in range(m):
+        for c in range(3):
+            start[F[f, c] + 1] += 2
+    for v in range(n):
+        start[v + 1] += start[v] + 1
+    # 2. bucket the entries by row; the diagonal's slot goes first in its row
+    cols = np.empty(start[n], dtype=np.int32)
+    vals = np.empty(start[n])
+    fill = start[:n].copy()
+    for v in range(n):
+        cols[fill[v]] = v
+        vals[fill[v]] = 0.0
+        fill[v] += 1
+    for f in range(m):
+        for c in range(3):
+            i = F[f, (c + 1) % 3]
+            j = F[f, (c + 2) % 3]
+            w = 0.5 * cot[f, c]
+            cols[fill[i]] = j
+            vals[fill[i]] = w
+            fill[i] += 1
+            cols[fill[j]] = i
+            vals[fill[j]] = w
+            fill[j] += 1
+    # 3. per row: insertion sort by column, sum repeated columns, compact to the front,
+    #    then the diagonal = -(sum of the row's off-diagonal entries)
+    count = np.empty(n, dtype=np.int64)
+    for v in range(n):
+        s, e = start[v], start[v + 1]
+        for p in range(s + 1, e):
+            cp, wp = cols[p], vals[p]
+            q = p - 1
+            while q >= s and cols[q] > cp:
+                cols[q + 1] = cols[q]
+                vals[q + 1] = vals[q]
+                q -= 1
+            cols[q + 1] = cp
+            vals[q + 1] = wp
+        u = s
+        for p in range(s + 1, e):
+            if cols[p] == cols[u]:
+                vals[u] += vals[p]
+            else:
+                u += 1
+                cols[u] = cols[p]
+                vals[u] = vals[p]
+        upper = 0.0  # columns > v, then columns < v: the order of the Topology path's
+        lower = 0.0  # two bincounts, so both paths give bit-identical diagonals
+        at = s
+        for p in range(s, u + 1):
+            if cols[p] > v:
+                upper += vals[p]
+            elif cols[p] < v:
+                lower += vals[p]
+            else:
+                at = p
+        vals[at] = -(upper + lower)
+        count[v] = u - s + 1
+    indptr = np.empty(n + 1, dtype=np.int32)
+    indptr[0] = 0
+    for v in range(n):
+        indptr[v + 1] = indptr[v] + count[v]
+    nnz = indptr[n]
+    indices = np.empty(nnz, dtype=np.int32)
+    data = np.empty(nnz)
+    for v in range(n):
+        s, o = start[v], indptr[v]
+        for t in range(count[v]):
+            indices[o + t] = cols[s + t]
+            data[o + t] = vals[s + t]
+    return indptr, indices, data
