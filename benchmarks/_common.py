@@ -22,16 +22,20 @@ def median_time(fn, V, F, repeat: int) -> float:
     return float(np.median(ts))
 
 
-def interleaved_median_times(fns, V, F, repeat: int) -> list[float]:
+def interleaved_median_times(fns, V, F, repeat: int, min_seconds: float = 1.0) -> list[float]:
     """Median wall time of every ``fn(V, F)`` in ``fns``, the calls taken in turns.
 
-    One warm-up call each, then ``repeat`` rounds that call every function once, so a
-    slow spell of a shared machine falls on all of them alike and the ratios stay fair.
+    One warm-up call each, then rounds that call every function once, so a slow spell of a
+    shared machine falls on all of them alike and the ratios stay fair: at least
+    ``repeat`` rounds, and more for fast functions, until the rounds take about
+    ``min_seconds`` (the median of many rounds of a 5 ms call is steadier than of 7).
     """
+    t0 = time.perf_counter()
     for fn in fns:
         fn(V, F)
+    rounds = max(repeat, int(np.ceil(min_seconds / max(time.perf_counter() - t0, 1e-6))))
     ts = [[] for _ in fns]
-    for _ in range(repeat):
+    for _ in range(rounds):
         for fn, t in zip(fns, ts):
             t0 = time.perf_counter()
             fn(V, F)

@@ -10,8 +10,8 @@ Measures, on icospheres of 20 480, 327 680 and 1 310 720 faces:
   (Meyer's mixed area; igl also assembles the sparse diagonal);
 * ``vertex_normals`` with area / angle / uniform weights vs ``igl.per_vertex_normals``.
 
-Times are medians of ``--repeat`` runs (default 9) in this process, ddg and libigl called
-in turns; peak memory is the growth of the resident set size of a fresh subprocess that
+Times are medians of at least ``--repeat`` runs (default 9; more for fast calls, about one
+second of rounds) in this process, ddg and libigl called in turns; peak memory is the growth of the resident set size of a fresh subprocess that
 makes one warm-up call on a 320-face mesh, loads the mesh from an ``.npz`` file, resets its
 high-water mark (``/proc/self/clear_refs``) and makes one call, so C++ allocations count
 too (Linux only).
@@ -101,8 +101,9 @@ def main() -> None:
     lines = [
         "# Mesh core vs libigl",
         "",
-        "Written by `benchmarks/bench_core.py` (median of "
-        f"{args.repeat} runs in one process, ddg and libigl called in turns; "
+        "Written by `benchmarks/bench_core.py` (median of at least "
+        f"{args.repeat} runs in one process, more for fast calls (about 1 s of rounds), ddg and libigl "
+        "called in turns; "
         "peak = growth of the resident set of a fresh process "
         "over one call after a warm-up call on a 320-face mesh, outputs included).",
         "",

@@ -131,7 +131,8 @@ def main() -> None:
     L = ["# Discrete curvatures", "",
          f"Written by `benchmarks/bench_curvature.py`. Machine: {meta['cpu']}, {meta['cores']} cores; "
          f"NumPy {meta['numpy']}, Numba {meta['numba']}, libigl {meta['igl']}, trimesh {meta['trimesh']}; {meta['date']}.", "",
-         f"## Timing (median of {args.repeat} runs, ddg and libigl in turns; igl.principal_curvature: 5)", "",
+         f"## Timing (median of at least {args.repeat} runs, about 1 s of rounds, ddg and libigl in turns; "
+         "igl.principal_curvature: 5)", "",
          "| faces | ddg | ms | libigl | ms | ratio |", "| ---: | --- | ---: | --- | ---: | ---: |"]
     for r in t_rows:
         L.append(f"| {r['faces']} | `{r['ddg']}` | {r['t_ddg'] * 1e3:.1f} | `{r['igl']}` | {r['t_igl'] * 1e3:.1f} | "

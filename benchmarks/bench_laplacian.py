@@ -143,7 +143,8 @@ def main() -> None:
                 robust_laplacian=version("robust_laplacian"), scipy=version("scipy"), repeat=args.repeat)
     names = [c[0] for c in cases()]
     lines = ["# Cotan Laplacian and mass matrix vs libigl, gpytoolbox, robust-laplacian", "",
-             f"Written by `benchmarks/bench_laplacian.py`: median of {args.repeat} runs in one process, the "
+             f"Written by `benchmarks/bench_laplacian.py`: median of at least {args.repeat} runs in one "
+             "process (about 1 s of rounds for fast calls), the "
              "functions called in turns (robust-laplacian on its own); "
              "peak = growth of the resident set of a fresh process over one call "
              "after a warm-up call on a 320-face mesh.", "",
