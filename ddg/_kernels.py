@@ -22,7 +22,16 @@ import numpy as np
 
 __all__: list[str] = []
 
-_jit = numba.njit(cache=True, nogil=True)
+def _jit(fn):
+    """Compile ``fn`` lazily, releasing the GIL, with its machine code cached on disk.
+
+    Where Numba finds no writable cache location (neither beside this file nor in the
+    user's cache directory) the kernels are compiled in every process instead.
+    """
+    try:
+        return numba.njit(cache=True, nogil=True)(fn)
+    except RuntimeError:  # "cannot cache function ...: no locator available"
+        return numba.njit(nogil=True)(fn)
 
 
 @_jit

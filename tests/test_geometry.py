@@ -359,6 +359,17 @@ def test_blocks_cover_every_face_once_and_errors_reach_the_caller(monkeypatch, w
         ddg.geometry._run_blocks(failing, 1000)
 
 
+def test_kernels_compile_where_no_cache_location_is_writable(monkeypatch):
+    from numba.core import caching
+
+    monkeypatch.setattr(caching.CacheImpl, "_locator_classes", [])  # as on a read-only install
+
+    def twice(x):
+        return 2 * x
+
+    assert ddg._kernels._jit(twice)(21) == 42
+
+
 @pytest.mark.parametrize("value", ["0", "-2", "two"])
 def test_bad_thread_count_is_named(monkeypatch, value):
     monkeypatch.setenv("DDG_NUM_THREADS", value)
