@@ -8,9 +8,9 @@ validated, C-contiguous ``float64`` positions and ``int64`` faces (the public fu
 :mod:`ddg.geometry` and :mod:`ddg.operators` check and convert their input first) and
 release the GIL, so :func:`ddg.geometry._face_quantities` runs them on several threads.
 
-The formulas are those of the public functions; each kernel names its caller. Compiled
-code is cached next to this file (or in Numba's user cache when that is read-only), so a
-new process loads it instead of compiling again.
+The formulas are those of the public functions that call them, which document them and
+their equation labels. Compiled code is cached next to this file (or in Numba's user
+cache when that is read-only), so a new process loads it instead of compiling again.
 """
 
 from __future__ import annotations
@@ -21,6 +21,7 @@ import numba
 import numpy as np
 
 __all__: list[str] = []
+
 
 def _jit(fn):
     """Compile ``fn`` lazily, releasing the GIL, with its machine code cached on disk.
@@ -56,7 +57,8 @@ def _edges_and_cross(V, F, f):
 
 @_jit
 def scaled_face_areas(V, F, lo, hi, scale, out):
-    """Faces ``lo:hi``: ``out[f] = scale * 2 A_f`` (the areas-only case of ``face_kernel``)."""
+    """Faces ``lo:hi``: ``out[f] = scale * 2 A_f`` (for :func:`ddg.face_areas`; the
+    areas-only case of ``face_kernel``)."""
     for f in range(lo, hi):
         ax, ay, az, bx, by, bz, nx, ny, nz = _edges_and_cross(V, F, f)
         out[f] = scale * math.sqrt(nx * nx + ny * ny + nz * nz)
