@@ -53,16 +53,16 @@ _PARALLEL_MIN = 65536  # faces; smaller meshes run on one thread
 def _mesh(V, F, need_topology: bool = False):
     """Validate the cheap preconditions and return ``(V, F, topo)``.
 
-    ``V`` comes back C-contiguous float64 and ``F`` C-contiguous int64, as the compiled
-    kernels of :mod:`ddg._kernels` take them. ``topo`` is the given Topology, a new one
-    when ``need_topology``, or ``None``.
+    ``V`` comes back C-contiguous float64 and ``F`` C-contiguous int64 (see
+    :func:`~ddg.mesh.as_vertices`, :func:`~ddg.mesh.as_faces`), as the compiled kernels of
+    :mod:`ddg._kernels` take them. ``topo`` is the given Topology, a new one when
+    ``need_topology``, or ``None``.
     """
     if isinstance(F, Topology):
         topo = F
-        V = as_vertices(V, topo.n_vertices)
-        return np.ascontiguousarray(V), topo.F, topo
-    V = np.ascontiguousarray(as_vertices(V))
-    F = np.ascontiguousarray(as_faces(F, V.shape[0]))
+        return as_vertices(V, topo.n_vertices), topo.F, topo
+    V = as_vertices(V)
+    F = as_faces(F, V.shape[0])
     topo = Topology(F, V.shape[0]) if need_topology else None
     return V, F, topo
 
@@ -149,8 +149,6 @@ def _face_quantities(V, F, *, cross=False, dots=False, sqlen=False, unit=False):
     opposite each corner.
     """
     m = F.shape[0]
-    V = np.ascontiguousarray(V, dtype=np.float64)
-    F = np.ascontiguousarray(F, dtype=np.int64)
     if not (cross or dots or sqlen):
         return {"dbl": _scaled_areas(V, F, 1.0)}
     out = {"dbl": np.empty(m)}

@@ -62,8 +62,8 @@ def as_vertices(V, n_vertices: int | None = None) -> np.ndarray:
 
     Returns
     -------
-    V : (n, 3) float64 numpy array
-        ``V`` itself when it already is float64 (no copy).
+    V : (n, 3) C-contiguous float64 numpy array
+        ``V`` itself when it already is one (no copy).
 
     Raises
     ------
@@ -76,7 +76,7 @@ def as_vertices(V, n_vertices: int | None = None) -> np.ndarray:
         raise MeshError(f"V must have shape (n, 3), got {V.shape}")
     if not (np.issubdtype(V.dtype, np.floating) or np.issubdtype(V.dtype, np.integer)):
         raise MeshError(f"V must hold real numbers, got dtype {V.dtype}")
-    V = V.astype(np.float64, copy=False)
+    V = np.ascontiguousarray(V, dtype=np.float64)
     if n_vertices is not None and V.shape[0] != n_vertices:
         raise MeshError(f"V has {V.shape[0]} rows but the mesh has {n_vertices} vertices")
     finite = np.isfinite(V)
