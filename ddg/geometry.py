@@ -472,8 +472,7 @@ def vertex_areas(V, F, kind: str = "mixed") -> np.ndarray:
     V, F, _ = _mesh(V, F)
     n = V.shape[0]
     if kind == "barycentric":
-        A = _face_quantities(V, F)["dbl"]
-        A *= 1.0 / 6.0
+        A = _scaled_areas(V, F, 1.0 / 6.0)  # a third of each face area
         return np.bincount(F.reshape(-1), weights=np.repeat(A, 3), minlength=n)
     q = _face_quantities(V, F, dots=True, sqlen=True)
     dbl, dot, l2 = q["dbl"], q["dots"], q["sqlen"]

@@ -25,7 +25,7 @@ import scipy.sparse.linalg as spla
 
 from . import _kernels
 from .errors import MeshError
-from .geometry import _face_quantities, _mesh, _zero_area_error, vertex_areas
+from .geometry import _face_quantities, _mesh, _scaled_areas, _zero_area_error, vertex_areas
 from .mesh import Topology, _group_halfedges, _listing, as_faces, as_vertices
 
 __all__ = [
@@ -468,7 +468,7 @@ def mass_matrix(V, F, kind: str = "mixed"):
     if kind != "full":
         return sp.diags(vertex_areas(V, F, kind)).tocsr()
     V, F, edges, he_edge, pat, _ = _edges_of(V, F)
-    A = 0.5 * _face_quantities(V, F)["dbl"]
+    A = _scaled_areas(V, F, 0.5)
     w = np.bincount(he_edge, weights=np.repeat(A / 12.0, 3), minlength=len(edges))
     d = np.bincount(F.reshape(-1), weights=np.repeat(A / 6.0, 3), minlength=len(V))
     return pat.assemble(w, d)
@@ -650,7 +650,7 @@ def divergence_operator(V, F) -> sp.csr_matrix:
     """
     V, F, _ = _mesh(V, F)
     G = gradient_operator(V, F)
-    A = 0.5 * _face_quantities(V, F)["dbl"]
+    A = _scaled_areas(V, F, 0.5)
     return (-(G.T @ sp.diags(np.tile(A, 3)))).tocsr()
 
 
@@ -670,7 +670,7 @@ def vertex_gradient(V, F, f) -> np.ndarray:
     :math:`\nabla f(v) = \sum_{T\ni v} A_T\nabla f|_T / \sum_{T\ni v} A_T`."""
     V, F, _ = _mesh(V, F)
     g = face_gradient(V, F, f)
-    A = 0.5 * _face_quantities(V, F)["dbl"]
+    A = _scaled_areas(V, F, 0.5)
     n = len(V)
     idx = F.reshape(-1)
     out = np.stack([np.bincount(idx, weights=np.repeat(A * g[:, d], 3), minlength=n) for d in range(3)], 1)
@@ -681,7 +681,7 @@ def dirichlet_energy(V, F, f) -> float:
     r"""Dirichlet energy :math:`E(f) = \tfrac12\int_M\lVert\nabla f\rVert^2 dA = -\tfrac12 f^\top L_w f`."""
     f = np.asarray(f, dtype=float)
     g = face_gradient(V, F, f)
-    A = 0.5 * _face_quantities(*_mesh(V, F)[:2])["dbl"]
+    A = _scaled_areas(*_mesh(V, F)[:2], 0.5)
     return 0.5 * float(np.sum(A * np.einsum("fi,fi->f", g, g)))
 
 
