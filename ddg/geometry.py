@@ -71,10 +71,7 @@ def _threads() -> int:
     """Worker threads for per-face kernels: ``DDG_NUM_THREADS`` or the number of cores."""
     env = os.environ.get("DDG_NUM_THREADS")
     if env:
-        try:
-            workers = int(env)
-        except ValueError:
-            raise ValueError(f"DDG_NUM_THREADS must be a positive integer, got {env!r}") from None
+        workers = int(env) if env.strip().lstrip("+-").isdigit() else 0
         if workers < 1:
             raise ValueError(f"DDG_NUM_THREADS must be a positive integer, got {env!r}")
         return workers
