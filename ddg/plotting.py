@@ -268,13 +268,19 @@ class InteractiveView:
         Height of the view in pixels.
     """
 
-    def __init__(self, figure, height: int = 450, n_faces: int | None = None):
+    def __init__(self, figure, height: int = 450, n_faces: int | None = None,
+                 caption: str | None = None):
         self.figure = figure
         self.height = int(height)
         self.n_faces = n_faces
+        self.caption = caption
 
     def to_html(self) -> str:
-        """Return the HTML fragment: a ``div.ddg-interactive`` with data and loader."""
+        """Return the HTML fragment: a ``div.ddg-interactive`` with data and loader.
+
+        With a caption the view is wrapped in ``<figure class="ddg-interactive-figure">``
+        and the caption (plain text, escaped) becomes its ``<figcaption>``.
+        """
         view_id = "ddg-view-" + uuid.uuid4().hex[:12]
         spec = json.loads(self.figure.to_json())
         spec["config"] = {"responsive": True, "displaylogo": False,
@@ -283,13 +289,17 @@ class InteractiveView:
         # keep "</script>" and HTML comments out of the JSON script block
         payload = payload.replace("</", "<\\/").replace("<!--", "<\\!--")
         script = _LOADER % {"id": view_id, "bundle": PLOTLY_BUNDLE}
-        return (
+        view = (
             f'<div class="ddg-interactive" style="height:{self.height}px">'
             f'<div id="{view_id}" class="ddg-plot" style="height:{self.height}px"></div>'
             f'<script type="application/json" id="{view_id}-spec">{payload}</script>'
             f"<script>{script}</script>"
             "</div>"
         )
+        if not self.caption:
+            return view
+        return (f'<figure class="ddg-interactive-figure">{view}'
+                f"<figcaption>{_html.escape(self.caption)}</figcaption></figure>")
 
     def _repr_html_(self) -> str:
         return self.to_html()
@@ -308,7 +318,7 @@ def _compact_ints(a: np.ndarray) -> np.ndarray:
 def interactive_mesh(V, F, scalars=None, *, height=450, title=None, flat_shading=True,
                      color="#9db4d3", colorscale="Viridis", cmin=None, cmax=None,
                      colorbar_title=None, wireframe=False, max_faces=MAX_INTERACTIVE_FACES,
-                     aspectmode="data") -> InteractiveView:
+                     aspectmode="data", caption=None) -> InteractiveView:
     """Return a rotatable 3D view of a triangle mesh for the built book.
 
     The view is a plotly ``Mesh3d``.  Coordinates are stored as float32 (about 7
@@ -345,6 +355,9 @@ def interactive_mesh(V, F, scalars=None, *, height=450, title=None, flat_shading
         Largest accepted face count.
     aspectmode : str
         Plotly scene aspect mode (``"data"`` keeps proportions).
+    caption : str, optional
+        Caption of the view (plain text): the view becomes a ``<figure>`` with this
+        ``<figcaption>``, as every figure of the book has one.
 
     Returns
     -------
@@ -403,7 +416,7 @@ def interactive_mesh(V, F, scalars=None, *, height=450, title=None, flat_shading
                    zaxis=dict(visible=False)),
         paper_bgcolor="white", showlegend=False,
     )
-    return InteractiveView(fig, height=height, n_faces=len(F))
+    return InteractiveView(fig, height=height, n_faces=len(F), caption=caption)
 
 
 # ----------------------------------------------------------------------------------------

@@ -43,7 +43,8 @@ def test_exceptions_in_the_readers_code_are_reported(toy_exercise):
     def stub(x):
         raise NotImplementedError
     report = ddg.exercises.check("toy-square", stub, verbose=False)
-    assert not report.passed and "not implemented yet" in str(report)
+    assert not report.passed and report.status == "not attempted"
+    assert "not attempted" in str(report) and "FAIL" not in str(report)
 
     def broken(x):
         return x / 0
@@ -54,7 +55,7 @@ def test_exceptions_in_the_readers_code_are_reported(toy_exercise):
 def test_bad_calls(toy_exercise):
     with pytest.raises(KeyError, match="no exercise named 'nope'"):
         ddg.exercises.check("nope", lambda x: x)
-    with pytest.raises(TypeError, match="needs a function"):
+    with pytest.raises(TypeError, match="needs a function or a sympy expression"):
         ddg.exercises.check("toy-square", 5)
     with pytest.raises(ValueError, match="registered twice"):
         exercises.exercise("toy-square", "again", "Testing")
@@ -64,3 +65,33 @@ def test_every_registered_exercise_has_checks():
     listing = ddg.exercises.list_exercises()
     for name, chapter, title in listing:
         assert exercises._REGISTRY[name].checks, name
+
+
+def test_status_of_a_partly_stubbed_answer(toy_exercise):
+    def half(x):
+        if x < 0:
+            raise NotImplementedError
+        return x * x
+    report = ddg.exercises.check("toy-square", half, verbose=False)
+    assert report.status == "failed" and report.n_passed == 1
+
+
+def test_status_passed_and_failed(toy_exercise):
+    assert ddg.exercises.check("toy-square", lambda x: x * x, verbose=False).status == "passed"
+    assert ddg.exercises.check("toy-square", lambda x: x, verbose=False).status == "failed"
+
+
+def test_sympy_expressions_are_answers():
+    import sympy as sp
+    t = sp.symbols("t")
+    ex = exercises.exercise("toy-derivative", "derivative of sin", "Testing")
+
+    @ex.add("equals cos t on random points")
+    def _(expr):
+        f = sp.lambdify(t, expr, "numpy")
+        assert abs(f(0.3) - __import__("math").cos(0.3)) < 1e-12, "not the derivative"
+    try:
+        assert ddg.exercises.check("toy-derivative", sp.diff(sp.sin(t), t), verbose=False)
+        assert not ddg.exercises.check("toy-derivative", sp.sin(t), verbose=False)
+    finally:
+        exercises._REGISTRY.pop("toy-derivative")

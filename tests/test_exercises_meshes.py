@@ -135,8 +135,8 @@ def _chapter_exercises():
 
 def test_not_implemented_is_reported_not_raised(capsys):
     report = check("one-ring", _not_implemented)
-    assert not report.passed and report.n_passed == 0
-    assert "not implemented yet" in capsys.readouterr().out
+    assert not report.passed and report.n_passed == 0 and report.status == "not attempted"
+    assert "not attempted" in capsys.readouterr().out
 
 
 def test_failure_messages_are_specific():

@@ -159,3 +159,11 @@ def test_import_ddg_stays_light():
             "print(sorted(m for m in ('pyvista', 'plotly', 'matplotlib', 'vtk') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_interactive_view_with_caption_is_a_figure():
+    V, F = ddg.icosphere(1)
+    html = ddg.plotting.interactive_mesh(V, F, caption="An icosphere <level 1>").to_html()
+    assert html.startswith('<figure class="ddg-interactive-figure">')
+    assert "<figcaption>An icosphere &lt;level 1&gt;</figcaption></figure>" in html
+    assert "<figure" not in ddg.plotting.interactive_mesh(V, F).to_html()

@@ -11,7 +11,13 @@ reports each one as passed or failed, with a hint for the failures::
 
 Checks compare against worked examples, identities and the reference implementation in
 ``ddg`` on generated meshes (fixed seeds). ``check`` never raises because of the reader's
-code: an exception inside ``fn`` is reported as a failed check.
+code: an exception inside ``fn`` is reported as a failed check. An exercise whose stub still
+raises ``NotImplementedError`` is reported as *not attempted* (nothing failed: there is no
+answer yet), so a notebook with untouched stubs runs to the end and reads as such.
+
+Derivation exercises take the derived quantity itself: a function, or a sympy expression
+(``check("cot-identity", sp.cos(t) / sp.sin(t))``). Each check receives the answer as given
+and compares it with the truth on random inputs.
 
 Chapters register their exercises in the submodules of this package
 (:mod:`ddg.exercises.meshes`, :mod:`ddg.exercises.normals`, ...).
@@ -62,15 +68,28 @@ class CheckReport:
     exercise: str
     results: list
 
+    attempted: bool = True
+
     @property
     def passed(self) -> bool:
-        return all(ok for _, ok, _ in self.results) and bool(self.results)
+        return self.attempted and all(ok for _, ok, _ in self.results) and bool(self.results)
+
+    @property
+    def status(self) -> str:
+        """``"passed"``, ``"failed"`` or ``"not attempted"`` (the stub was left as it is)."""
+        if not self.attempted:
+            return "not attempted"
+        return "passed" if self.passed else "failed"
 
     @property
     def n_passed(self) -> int:
         return sum(ok for _, ok, _ in self.results)
 
     def __str__(self) -> str:
+        if not self.attempted:
+            return (f"Exercise {self.exercise!r}: not attempted yet — replace the "
+                    f"`raise NotImplementedError` line with your code and run the cell again "
+                    f"({len(self.results)} checks are waiting).")
         lines = [f"Exercise {self.exercise!r}: {self.n_passed}/{len(self.results)} checks passed"]
         for desc, ok, msg in self.results:
             mark = "PASS" if ok else "FAIL"
@@ -96,6 +115,11 @@ def exercise(name: str, title: str, chapter: str) -> Exercise:
     return ex
 
 
+def _is_sympy(obj) -> bool:
+    """True for sympy objects, without importing sympy when the answer is not one."""
+    return any(c.__module__.split(".")[0] == "sympy" for c in type(obj).__mro__)
+
+
 def _load_all() -> None:
     from . import (  # noqa: F401  (registration side effects)
         conventions,
@@ -116,35 +140,40 @@ def list_exercises() -> list[tuple[str, str, str]]:
     return [(e.name, e.chapter, e.title) for e in _REGISTRY.values()]
 
 
-def check(name: str, fn: Callable, *, verbose: bool = True) -> CheckReport:
-    """Run the reference checks of exercise ``name`` on the reader's function ``fn``.
+def check(name: str, fn, *, verbose: bool = True) -> CheckReport:
+    """Run the reference checks of exercise ``name`` on the reader's answer ``fn``.
 
     Parameters
     ----------
     name : str
         The exercise's key, as printed in its box in the book.
-    fn : callable
-        The reader's implementation, with the signature the exercise states.
+    fn : callable or sympy expression
+        The reader's implementation, with the signature the exercise states, or (for
+        derivation exercises that ask for one) a sympy expression.
     verbose : bool
         Print the report (the default in notebooks).
 
     Returns
     -------
     CheckReport
-        Truthy when every check passed.
+        Truthy when every check passed. When every check stopped at the reader's
+        ``NotImplementedError`` the report's status is ``"not attempted"``.
 
     Raises
     ------
     KeyError
         If no exercise has that name (the message lists the names).
+    TypeError
+        If the answer is neither callable nor a sympy expression.
     """
     _load_all()
     if name not in _REGISTRY:
         raise KeyError(f"no exercise named {name!r}; known: {sorted(_REGISTRY)}")
-    if not callable(fn):
-        raise TypeError(f"check needs a function, got {type(fn).__name__}")
+    if not callable(fn) and not _is_sympy(fn):
+        raise TypeError(f"check needs a function or a sympy expression, got {type(fn).__name__}")
     ex = _REGISTRY[name]
     results = []
+    stubbed = 0
     for desc, func, hint in ex.checks:
         try:
             func(fn)
@@ -152,14 +181,15 @@ def check(name: str, fn: Callable, *, verbose: bool = True) -> CheckReport:
             msg = str(err) or "wrong result"
             results.append((desc, False, msg + (f" Hint: {hint}" if hint else "")))
         except NotImplementedError:
-            results.append((desc, False, "not implemented yet" + (f". Hint: {hint}" if hint else "")))
+            stubbed += 1
+            results.append((desc, False, "not attempted"))
         except Exception as err:  # the reader's code raised
             where = traceback.extract_tb(err.__traceback__)[-1]
             results.append((desc, False, f"{type(err).__name__}: {err} (line {where.lineno})"
                             + (f". Hint: {hint}" if hint else "")))
         else:
             results.append((desc, True, ""))
-    report = CheckReport(name, results)
+    report = CheckReport(name, results, attempted=not (results and stubbed == len(results)))
     if verbose:
         print(report)
     return report
