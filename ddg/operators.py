@@ -41,6 +41,9 @@ __all__ = [
     "divergence_operator",
     "edge_gradient",
     "face_gradient",
+    "face_gradient_from_metric",
+    "face_jacobians",
+    "face_metric",
     "gradient_operator",
     "hat_function_gradients",
     "implicit_curvature_flow",
@@ -875,3 +878,166 @@ def implicit_curvature_flow(V, F, t: float, steps: int = 1, *, mass: str = "bary
         M = mass_matrix(X, topo, mass).tocsr()
         X = _Factor(M - t * L, solver).solve(M @ X)
     return X
+
+
+# --------------------------------------------------------------------------------------
+# the discrete surface over reference triangles (lecture 004, section 3.1)
+# --------------------------------------------------------------------------------------
+
+def face_jacobians(V, F) -> np.ndarray:
+    r"""The constant differential :math:`DX_f` of the affine map of the reference triangle
+    onto every face, eq. (fg-reference-map).
+
+    Face ``f = (i, j, k)`` is parametrized over the reference triangle
+    :math:`\omega = \{\xi \in \mathbb{R}^2 : \xi_1, \xi_2 \ge 0,\ \xi_1 + \xi_2 \le 1\}` by
+    :math:`X_f(\xi) = x_i + \xi_1 (x_j - x_i) + \xi_2 (x_k - x_i)` (lecture 004, section 3.1),
+    so :math:`DX_f = [\,x_j - x_i \mid x_k - x_i\,]`.
+
+    Parameters
+    ----------
+    V : (n, 3) array_like
+    F : (m, 3) int array_like or Topology
+
+    Returns
+    -------
+    DX : (m, 3, 2) float array
+        ``DX[f, :, 0] = x_j - x_i`` and ``DX[f, :, 1] = x_k - x_i`` (units: length). The
+        first corner ``F[f, 0]`` is the image of the origin of :math:`\omega`; a cyclic
+        relabelling of the face gives another (equally valid) parametrization.
+
+    Examples
+    --------
+    >>> import numpy as np, ddg
+    >>> V = np.array([[0.0, 0, 0], [2, 0, 0], [0, 1, 0]])
+    >>> ddg.face_jacobians(V, [[0, 1, 2]])[0].tolist()
+    [[2.0, 0.0], [0.0, 1.0], [0.0, 0.0]]
+    """
+    V, F, _ = _mesh(V, F)
+    X = V[F]
+    return np.stack([X[:, 1] - X[:, 0], X[:, 2] - X[:, 0]], axis=2)
+
+
+def face_metric(V, F) -> np.ndarray:
+    r"""The per-face first fundamental form :math:`G_f = DX_f^\top DX_f`, eq. (fg-face-metric).
+
+    The discrete first fundamental form of lecture 004, section 3.1: the Gram matrix of the
+    two edges leaving the first corner of the face,
+
+    .. math::
+        G_f = \begin{pmatrix} \lVert x_j - x_i\rVert^2 & \langle x_j - x_i, x_k - x_i\rangle \\
+              \langle x_j - x_i, x_k - x_i\rangle & \lVert x_k - x_i\rVert^2 \end{pmatrix},
+        \qquad \sqrt{\det G_f} = 2A_f \quad \text{(fg-metric-area)} .
+
+    It is symmetric positive definite on every face of positive area, invariant under rigid
+    motions (and reflections) of the mesh, and scales like length².
+
+    Parameters
+    ----------
+    V : (n, 3) array_like
+    F : (m, 3) int array_like or Topology
+
+    Returns
+    -------
+    G : (m, 2, 2) float array
+        In the reference coordinates of :func:`face_jacobians` (units: length²).
+
+    Raises
+    ------
+    MeshError
+        On zero-area faces (named), where :math:`G_f` is singular.
+    ValueError
+        If the entries of :math:`G_f` overflow (coordinates beyond about 1e154).
+
+    Examples
+    --------
+    >>> import numpy as np, ddg
+    >>> V = np.array([[0.0, 0, 0], [2, 0, 0], [0, 1, 0]])
+    >>> G = ddg.face_metric(V, [[0, 1, 2]])
+    >>> G[0].tolist(), float(np.sqrt(np.linalg.det(G[0])))    # sqrt(det G) = 2A = 2
+    ([[4.0, 0.0], [0.0, 1.0]], 2.0)
+    """
+    DX = face_jacobians(V, F)
+    _unit_jacobians(DX, "the face metric")  # zero-area faces are named here
+    G = np.einsum("fia,fib->fab", DX, DX)
+    if not np.isfinite(G).all():
+        bad = np.flatnonzero(~np.isfinite(G).all(axis=(1, 2)))
+        raise ValueError(f"the face metric overflows on faces {_listing(bad[:10])}"
+                         f"{' ...' if bad.size > 10 else ''}: the coordinates are too large "
+                         "(beyond about 1e154) for squared lengths; rescale the mesh")
+    return G
+
+
+def _unit_jacobians(DX, what: str):
+    """``(DX / s, s, G / s², det(G / s²))`` with the per-face scale ``s = max |DX|``.
+
+    Working with the rescaled differential keeps every product representable at any
+    coordinate scale; zero-area faces (``det = 0``) raise a :class:`MeshError` naming them.
+    """
+    s = np.abs(DX).max(axis=(1, 2))
+    safe = np.where(s > 0, s, 1.0)
+    D = DX / safe[:, None, None]
+    G = np.einsum("fia,fib->fab", D, D)
+    det = G[:, 0, 0] * G[:, 1, 1] - G[:, 0, 1] * G[:, 1, 0]
+    ok = (s > 0) & (det > 0)
+    if not ok.all():
+        raise _zero_area_error(np.where(ok, 1.0, 0.0), what)
+    return D, s, G, det
+
+
+def face_gradient_from_metric(V, F, f) -> np.ndarray:
+    r"""Gradient of a piecewise-linear function through reference coordinates,
+    eq. (fg-reference-gradient).
+
+    On face ``f`` the function pulled back to the reference triangle,
+    :math:`\tilde f = f \circ X_f`, is affine with gradient
+    :math:`\nabla_{\mathbb{R}^2}\tilde f = (f_j - f_i,\ f_k - f_i)^\top`; the surface gradient
+    is (lecture 004, section 3.1)
+
+    .. math::
+        \nabla_h f|_f = DX_f\, G_f^{-1}\, \nabla_{\mathbb{R}^2} (f \circ X_f) .
+
+    It is the unique tangent vector :math:`g` with :math:`DX_f^\top g = \nabla\tilde f`
+    (the chain rule) and equals :func:`face_gradient` and, for the hat functions,
+    :math:`(x_k - x_j)^\perp / 2A_f` of :func:`hat_function_gradients`. Computed with the
+    per-face rescaled :math:`DX_f` so that it works at any coordinate scale.
+
+    Parameters
+    ----------
+    V : (n, 3) array_like
+    F : (m, 3) int array_like or Topology
+    f : (n,) array_like
+        Vertex values.
+
+    Returns
+    -------
+    g : (m, 3) float array
+        Tangent to each face (units of ``f`` per length).
+
+    Raises
+    ------
+    MeshError
+        On zero-area faces (named).
+    ValueError
+        If ``f`` does not have one value per vertex, or holds NaN or infinite values.
+
+    Examples
+    --------
+    >>> import numpy as np, ddg
+    >>> V = np.array([[0.0, 0, 0], [2, 0, 0], [0, 1, 0]])
+    >>> ddg.face_gradient_from_metric(V, [[0, 1, 2]], [0.0, 2.0, 1.0]).tolist()
+    [[1.0, 1.0, 0.0]]
+    """
+    V, F, _ = _mesh(V, F)
+    f = np.asarray(f, dtype=float)
+    if f.shape != (len(V),):
+        raise ValueError(f"f must have shape ({len(V)},), got {f.shape}")
+    if not np.isfinite(f).all():
+        raise ValueError("f has NaN or infinite values")
+    D, s, G, det = _unit_jacobians(face_jacobians(V, F), "the gradient")
+    fc = f[F]
+    d = np.stack([fc[:, 1] - fc[:, 0], fc[:, 2] - fc[:, 0]], axis=1)  # grad of f o X_f
+    # G^{-1} d for the rescaled metric (G / s²), by the 2 x 2 adjugate
+    c0 = (G[:, 1, 1] * d[:, 0] - G[:, 0, 1] * d[:, 1]) / det
+    c1 = (G[:, 0, 0] * d[:, 1] - G[:, 1, 0] * d[:, 0]) / det
+    # DX G^{-1} d = (D s)(G s²)^{-1} d = D (G)^{-1} d / s
+    return (D[:, :, 0] * c0[:, None] + D[:, :, 1] * c1[:, None]) / s[:, None]
