@@ -34,6 +34,7 @@ Functions
 ``vertex_curvature_tensors``                Cohen-Steiner–Morvan vertex tensors
 ``principal_curvatures_from_tensors``       :math:`\kappa_{\min}, \kappa_{\max}` and directions
 ``edge_mean_curvature``                     :math:`\int H` of an edge, Steiner (lecture 004)
+``edge_shape_operators``                    :math:`S_E = -2\cos(\Theta_E/2)\,\hat w_E\hat w_E^{\mathsf T}` (lecture 004)
 ``vertex_mean_curvature``                   the same measure averaged over vertex cells
 ``enclosed_volume``                         volume enclosed by a closed mesh
 ``offset_volume_convex_polytope``           Steiner's polynomial of a convex polytope
@@ -78,6 +79,7 @@ __all__ = [
     "edge_curvature_tensors",
     "edge_mean_curvature",
     "edge_normals",
+    "edge_shape_operators",
     "enclosed_volume",
     "offset_volume_bounds",
     "offset_volume_convex_polytope",
@@ -813,3 +815,68 @@ def angle_statistics(V, F) -> dict:
         "below_30": float((theta.min(axis=1) < 30).mean()),
         "rho_max": float(circumradius_to_shortest_edge(V, F).max()),
     }
+
+
+# --------------------------------------------------------------------------------------
+# edge shape operator (lecture 004 §3.4)
+# --------------------------------------------------------------------------------------
+
+def edge_shape_operators(V, F) -> np.ndarray:
+    r"""Edge-based shape operator :math:`S_E` of every edge (lecture 004 §3.4).
+
+    .. math::
+
+       S_E = -2\cos\frac{\Theta_E}{2}\;\hat w_E \hat w_E^{\mathsf T}
+           = 2\sin\frac{\varphi_E}{2}\;\frac{(N_E \times E)(N_E \times E)^{\mathsf T}}{\lVert E\rVert^2},
+       \qquad \text{eq. (dc-edge-shape-operator)},
+
+    with :math:`N_E` the angle-bisecting unit edge normal (:func:`edge_normals`),
+    :math:`\hat w_E = N_E \times E/\lVert E\rVert` the unit vector across the edge (a unit
+    vector because :math:`N_E \perp E`), :math:`\varphi_E = \Theta_E - \pi` the signed
+    dihedral angle (positive on ridges) and :math:`E = x_j - x_i` for the edge
+    :math:`(i, j)` of ``Topology.edges`` (the sign of :math:`E` does not matter).
+
+    Returns
+    -------
+    S_E : (n_e, 3, 3) float array, symmetric, rank at most 1, in the order of ``Topology.edges``
+        :math:`S_E E = 0`, :math:`S_E N_E = 0`, and
+        :math:`\operatorname{tr} S_E = -2\cos(\Theta_E/2) = 2\sin(\varphi_E/2)`: lecture 004's
+        :math:`H_E` for its :math:`H = \kappa_1 + \kappa_2`, twice the book's edge mean
+        curvature :math:`\sin(\varphi_E/2)` (:math:`H = (\kappa_1+\kappa_2)/2`). Units: none
+        — curvature integrated *across* the edge, per unit length along it (like
+        :func:`edge_curvature_tensors`, whose :math:`\varphi_E` is the first Taylor term
+        :math:`2\sin(\varphi_E/2) = \varphi_E - \varphi_E^3/24 + O(\varphi_E^5)`).
+        Positive on convex edges with outward normals, negative on concave ones, zero on
+        boundary edges. ``lengths[:, None, None] * S_E`` integrates it along the edges:
+        the trace of that is the Crouzeix–Raviart vector's length ``2 *
+        |crouzeix_raviart_mean_curvature(V, F, integrated=True)|`` with its sign.
+
+    Notes
+    -----
+    Lecture 004 prints :math:`S_E = \tfrac13 H_E (N_E\times E)\otimes(N_E\times E)` and states
+    :math:`\operatorname{tr}S_E = H_E`. Since :math:`\lVert N_E\times E\rVert = \lVert E\rVert`,
+    the printed operator has trace :math:`\tfrac13\lVert E\rVert^2 H_E`; the factor that
+    makes :math:`\operatorname{tr}S_E = H_E` (and :math:`S_E` independent of the units of
+    length) is :math:`1/\lVert E\rVert^2`, used here.
+
+    Raises
+    ------
+    MeshError
+        On invalid meshes (NaN, indices out of range, ...), zero-area faces, and folds
+        where the edge normal is undefined (:func:`edge_normals`).
+
+    Examples
+    --------
+    >>> import numpy as np, ddg
+    >>> V = np.array([[0.0, 0, 0], [1, 0, 0], [0.5, 1, -1], [0.5, -1, -1]])   # a ridge
+    >>> S = ddg.edge_shape_operators(V, np.array([[0, 1, 2], [1, 0, 3]]))
+    >>> phi = np.pi / 2                                                       # 90 degrees
+    >>> bool(np.isclose(np.trace(S[ddg.Topology([[0, 1, 2], [1, 0, 3]]).interior_edges][0]),
+    ...                 2 * np.sin(phi / 2)))
+    True
+    """
+    V, _, topo = _mesh(V, F, need_topology=True)
+    phi = dihedral_angles(V, topo, signed=True)
+    d, l = _edge_vectors(V, topo)
+    w = np.cross(edge_normals(V, topo), d) / l[:, None]
+    return (2.0 * np.sin(0.5 * phi))[:, None, None] * w[:, :, None] * w[:, None, :]
