@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
+import sympy as sp
 from scipy.spatial import cKDTree
 
+from ddg.exercises import check
 from exercise_suite import exercise_suite
 
 CHAPTER = "Convergence of discrete geometry"
@@ -60,11 +63,31 @@ def weak_mean_curvature_ref(V, F):
     return out
 
 
+def lam_ref(h):
+    # two ring neighbours, weight cot π/4 + cot π/4 = 2 each, times ½: -(x_{i+1} + x_{i-1} - 2 x_i);
+    # the radial part of each ring edge is 1 - cos(π/n) = 2 sin²(π/(2n)) = h²/2
+    return 2 * (1 - (1 - h * h / 2))
+
+
+def polygon_dh_ref(n):
+    return 1 - np.cos(np.pi / n)
+
+
+def limit_ref(c):
+    return 2 * np.pi * np.sqrt(1 + np.pi**4 * c * c / 4)
+
+
+_h, _n, _c = sp.Symbol("h", positive=True), sp.Symbol("n", integer=True), sp.Symbol("c")
+
 REFERENCES = {
     "lantern-area": lantern_area_ref,
     "hausdorff-point-sets": [hausdorff_ref, hausdorff_brute],
     "normal-deviation": normal_deviation_ref,
     "weak-mean-curvature": weak_mean_curvature_ref,
+    "criss-cross-lambda": [lam_ref, _h**2, sp.Lambda(_h, 4 * sp.sin(sp.asin(_h / 2)) ** 2)],
+    "polygon-hausdorff": [polygon_dh_ref, 1 - sp.cos(sp.pi / _n), 2 * sp.sin(sp.pi / (2 * _n)) ** 2],
+    "lantern-area-limit": [limit_ref, 2 * sp.pi * sp.sqrt(1 + sp.pi**4 * _c**2 / 4),
+                           sp.pi * sp.sqrt(4 + sp.pi**4 * _c**2)],
 }
 
 
@@ -150,13 +173,78 @@ def wmc_no_diagonal(V, F):
     return out
 
 
+# derivation exercises: each typical wrong answer, and the words its message must contain
+LAM_WRONG = {
+    "chord h": (_h, "length of a ring edge"),
+    "h²/2": (_h**2 / 2, "h²/2, half the truth"),
+    "2h² (no ½)": (lambda h: 2 * h * h, "the factor ½"),
+    "−h² (sign)": (-_h**2, "the sign is wrong"),
+    "2(1 − cos h)": (2 * (1 - sp.cos(_h)), "h is the chord, not the angle"),
+    "3/2 (pointwise)": (sp.Rational(3, 2) + 0 * _h, "lumped mass"),
+    "0": (lambda h: 0.0, "ruling neighbours cancel"),
+    "1 (smooth H)": (lambda h: 1.0, "smooth mean curvature"),
+}
+DH_WRONG = {
+    "full angle": (1 - sp.cos(2 * sp.pi / _n), "the half angle"),
+    "half side": (sp.sin(sp.pi / _n), "half the side length"),
+    "side": (lambda n: 2 * np.sin(np.pi / n), "the side length"),
+    "cos": (sp.cos(sp.pi / _n), "distance of a side's midpoint from the centre"),
+    "leading order": (sp.pi**2 / (2 * _n**2), "the leading term only"),
+    "one-sided": (lambda n: 0.0, "one-sided distance"),
+}
+LIMIT_WRONG = {
+    "no ½ in cos": (2 * sp.pi * sp.sqrt(1 + sp.pi**4 * _c**2), "Taylor expansion of the cosine"),
+    "π² not π⁴": (2 * sp.pi * sp.sqrt(1 + sp.pi**2 * _c**2 / 4), "squaring the expansion"),
+    "expanded root": (2 * sp.pi * (1 + sp.pi**4 * _c**2 / 8), "first Taylor term"),
+    "kr triangles": (lambda c: np.pi * np.sqrt(1 + np.pi**4 * c * c / 4), "2kr triangles"),
+    "cylinder": (lambda c: 2 * np.pi, "area of the cylinder"),
+    "c not c²": (2 * sp.pi * sp.sqrt(1 + sp.pi**4 * _c / 4), "enters squared"),
+}
+DERIVATIONS = {"criss-cross-lambda": LAM_WRONG, "polygon-hausdorff": DH_WRONG,
+               "lantern-area-limit": LIMIT_WRONG}
+
 WRONG = {
     "lantern-area": [area_swapped, area_double_angle, area_half, area_cylinder, area_flat_only],
     "hausdorff-point-sets": [hausdorff_one_sided, hausdorff_min, hausdorff_mean],
     "normal-deviation": [nd_degrees, nd_unsigned, nd_at_vertex],
     "weak-mean-curvature": [wmc_book_convention, wmc_sign, wmc_pointwise, wmc_no_diagonal],
+    **{name: {label: ans for label, (ans, _) in wrongs.items()}
+       for name, wrongs in DERIVATIONS.items()},
 }
 
 (test_every_exercise_of_the_chapter_is_tested, test_reference_solution_passes,
  test_wrong_solution_fails, test_every_check_is_failed_by_some_wrong_solution) = \
     exercise_suite(CHAPTER, REFERENCES, WRONG)
+
+
+@pytest.mark.parametrize("name, label", [(n, lab) for n, w in DERIVATIONS.items() for lab in w])
+def test_typical_wrong_answer_gets_its_own_hint(name, label):
+    answer, words = DERIVATIONS[name][label]
+    report = check(name, answer, verbose=False)
+    assert report.status == "failed"
+    messages = [msg for _, ok, msg in report.results if not ok]
+    assert any(words in msg for msg in messages), messages
+
+
+@pytest.mark.parametrize("name", sorted(DERIVATIONS))
+def test_untouched_stub_is_not_attempted(name):
+    def stub(*args):
+        raise NotImplementedError  # your code here
+
+    report = check(name, stub, verbose=False)
+    assert report.status == "not attempted" and not report
+
+
+def test_expression_with_a_foreign_symbol_is_rejected_by_name():
+    report = check("criss-cross-lambda", _h**2 + 0 * sp.Symbol("n") + sp.Symbol("x"),
+                   verbose=False)
+    assert report.status == "failed"
+    assert all("contains x" in msg for _, ok, msg in report.results)
+
+
+def test_unrecognised_wrong_answer_still_says_what_differs():
+    report = check("polygon-hausdorff", 1 - sp.cos(sp.pi / _n) + 1 / _n**3, verbose=False)
+    assert report.status == "failed"
+    assert all("correct value" in msg or "measured d_H" in msg for _, ok, msg in report.results
+               if not ok)
+    assert not any("Your answer is" in msg for _, _, msg in report.results)
