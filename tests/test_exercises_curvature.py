@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
+import sympy as sp
 
 import ddg
 from exercise_suite import exercise_suite
@@ -68,12 +70,26 @@ def edge_mean_curvature_ref(V, F):
     return 0.5 * phi * np.linalg.norm(V[e[:, 1]] - V[e[:, 0]], axis=1)
 
 
+def gauss_bonnet_sum_ref(chi, n_b):
+    return 2 * np.pi * chi + np.pi * n_b
+
+
+def cone_angle_defect_ref(alpha):
+    return 2 * np.pi * (1 - np.sin(alpha))
+
+
+_chi, _n_b, _alpha = sp.symbols("chi n_b alpha")
+
 REFERENCES = {
     "curve-curvature": [curve_curvature_ref, ddg.curve_curvature],
     "angle-defect": [angle_defect_ref, ddg.angle_defect],
     "gauss-bonnet-boundary": [geodesic_curvature_ref, ddg.boundary_geodesic_curvature],
     "mean-curvature-normal": [mean_curvature_normal_ref, ddg.mean_curvature_normal],
     "edge-mean-curvature": [edge_mean_curvature_ref, cm.edge_mean_curvature],
+    "gauss-bonnet-sum": [gauss_bonnet_sum_ref, 2 * sp.pi * _chi + sp.pi * _n_b,
+                         sp.pi * (2 * _chi + _n_b)],
+    "cone-angle-defect": [cone_angle_defect_ref, 2 * sp.pi * (1 - sp.sin(_alpha)),
+                          2 * sp.pi - 2 * sp.pi * sp.cos(sp.pi / 2 - _alpha)],
 }
 
 
@@ -172,7 +188,52 @@ WRONG = {
                               _not_implemented],
     "edge-mean-curvature": [_edge_lecture_factor, _edge_unsigned, _edge_interior_angle,
                             lambda V, F: -edge_mean_curvature_ref(V, F), _not_implemented],
+    "gauss-bonnet-sum": {
+        "no boundary term": lambda chi, n_b: 2 * np.pi * chi,
+        "wrong sign": 2 * sp.pi * _chi - sp.pi * _n_b,
+        "2π per boundary vertex": lambda chi, n_b: 2 * np.pi * (chi + n_b),
+        "half the boundary term": lambda chi, n_b: 2 * np.pi * chi + 0.5 * np.pi * n_b,
+        "π χ": sp.pi * _chi + sp.pi * _n_b,
+        "a foreign symbol": 2 * sp.pi * _chi + sp.pi * sp.Symbol("V"),
+        "a constant": sp.Integer(4) * sp.pi,
+        "stub": _not_implemented,
+    },
+    "cone-angle-defect": {
+        "sin and cos swapped": 2 * sp.pi * (1 - sp.cos(_alpha)),
+        "angle sum, not defect": lambda a: 2 * np.pi * np.sin(a),
+        "factor 2 missing": lambda a: np.pi * (1 - np.sin(a)),
+        "full opening angle": lambda a: 2 * np.pi * (1 - np.sin(2 * a)),
+        "wrong sign": lambda a: -2 * np.pi * (1 - np.sin(a)),
+        "small-angle approximation": lambda a: 2 * np.pi * (1 - a),
+        "stub": _not_implemented,
+    },
 }
+
+
+@pytest.mark.parametrize("name, answer, step", [
+    ("gauss-bonnet-sum", lambda chi, n_b: 2 * np.pi * chi, "boundary term is missing"),
+    ("gauss-bonnet-sum", 2 * sp.pi * _chi - sp.pi * _n_b, "wrong sign"),
+    ("gauss-bonnet-sum", lambda chi, n_b: 2 * np.pi * (chi + n_b), "not 2π"),
+    ("gauss-bonnet-sum", lambda chi, n_b: 2 * np.pi * chi + 0.5 * np.pi * n_b, "factor ½"),
+    ("gauss-bonnet-sum", sp.pi * _chi + sp.pi * _n_b, "factor 2 is missing in front of χ"),
+    ("gauss-bonnet-sum", 2 * sp.pi * _chi + sp.pi * sp.Symbol("V"), "may use only"),
+    ("cone-angle-defect", 2 * sp.pi * (1 - sp.cos(_alpha)), "sine and cosine are swapped"),
+    ("cone-angle-defect", lambda a: 2 * np.pi * np.sin(a), "angle sum"),
+    ("cone-angle-defect", lambda a: np.pi * (1 - np.sin(a)), "factor 2 is missing"),
+    ("cone-angle-defect", lambda a: 2 * np.pi * (1 - np.sin(2 * a)), "full opening angle"),
+    ("cone-angle-defect", lambda a: -2 * np.pi * (1 - np.sin(a)), "wrong sign"),
+])
+def test_derivation_hints_name_the_step(name, answer, step):
+    report = check(name, answer, verbose=False)
+    assert not report.passed
+    first = report.results[0]
+    assert not first[1] and step in first[2], first[2]
+
+
+@pytest.mark.parametrize("name", ["gauss-bonnet-sum", "cone-angle-defect"])
+def test_derivation_stub_is_not_attempted(name):
+    report = check(name, _not_implemented, verbose=False)
+    assert report.status == "not attempted"
 
 
 def test_lecture_factor_fails_the_steiner_check():

@@ -11,6 +11,11 @@ name                       the reader implements
 ``mean-curvature-normal``  ``fn(V, F) -> (n, 3)`` pointwise Hn = −½ M⁻¹ L_w x (mixed areas)
 ``edge-mean-curvature``    ``fn(V, F) -> (n_e,)`` the integrated mean curvature ½ φ_e ‖e‖ of
                            every edge from the signed dihedral angle (Steiner)
+``gauss-bonnet-sum``       derivation: ``fn(chi, n_b)`` (or a sympy expression in ``chi``,
+                           ``n_b``), the sum of 2π − Σθ over *all* vertices of a mesh with
+                           Euler characteristic χ and n_b boundary vertices
+``cone-angle-defect``      derivation: ``fn(alpha)`` (or a sympy expression in ``alpha``), the
+                           angle defect of the apex of a cone of half-opening angle α
 =========================  ==================================================================
 
 Every check compares with a value worked out by hand, an exact identity (Gauss–Bonnet,
@@ -331,3 +336,198 @@ def _(fn):
     for V, F in (genus_surface(2, 1), _height_field(10)):
         _close(_edge_call(fn, V, F)[:, None], edge_mean_curvature(V, F)[:, None], 1e-12,
                "edge mean curvature")
+
+
+# --------------------------------------------------------------------------------------
+# derivation exercises: the reader enters a derived formula (function or sympy expression)
+# --------------------------------------------------------------------------------------
+
+def _as_function(answer, names):
+    """The reader's answer as a function of the named arguments (sympy is lambdified)."""
+    if callable(answer):
+        return answer
+    import sympy as sp
+
+    free = {s.name: s for s in answer.free_symbols}
+    extra = sorted(set(free) - set(names))
+    if extra:
+        raise AssertionError(f"your expression uses the symbols {extra}; it may use only "
+                             f"{list(names)}.")
+    f = sp.lambdify([free.get(n, sp.Symbol(n)) for n in names], answer, modules="numpy")
+    return lambda *x: f(*x) + 0.0 * x[0]          # a constant expression still broadcasts
+
+
+def _values(answer, names, *args):
+    out = np.asarray(_as_function(answer, names)(*args), dtype=float)
+    if out.shape != np.shape(args[0]):
+        out = np.broadcast_to(out, np.shape(args[0])) if out.ndim == 0 else out
+    if out.shape != np.shape(args[0]):
+        raise AssertionError(f"expected one value per input, shape {np.shape(args[0])}, "
+                             f"got {out.shape}.")
+    if not np.isfinite(out).all():
+        raise AssertionError("your formula gives NaN or infinite values.")
+    return out
+
+
+def _diagnose(got, want, wrong_forms):
+    """AssertionError naming the step when ``got`` matches a typical wrong formula."""
+    if np.allclose(got, want, rtol=1e-10, atol=1e-10):
+        return
+    for form, step in wrong_forms:
+        if np.allclose(got, form, rtol=1e-10, atol=1e-10):
+            raise AssertionError(step)
+    k = int(np.argmax(np.abs(got - want)))
+    raise AssertionError(f"your formula gives {got[k]:.6g} where the total is {want[k]:.6g}.")
+
+
+# gauss-bonnet-sum ---------------------------------------------------------------------
+
+ex = exercise("gauss-bonnet-sum",
+              "derivation: Σ over all vertices of 2π − Σθ as a function of χ and the number of "
+              "boundary vertices", CHAPTER)
+
+_GB_ARGS = ("chi", "n_b")
+
+
+def _gb_wrong_forms(chi, n_b):
+    return [
+        (2 * np.pi * chi, "this is the closed-surface result: the boundary term is missing. "
+         "Redo the count with 3F = 2E − E_∂ (a boundary edge has one face) and E_∂ = n_b "
+         "(a boundary made of loops has as many edges as vertices)."),
+        (2 * np.pi * chi - np.pi * n_b, "the boundary term has the wrong sign: the defect "
+         "2π − Σθ of a flat boundary vertex is π (its angles add up to π), so each boundary "
+         "vertex adds +π."),
+        (2 * np.pi * chi + 2 * np.pi * n_b, "each boundary vertex adds π, not 2π: check "
+         "πF = 2πE − 2πF − π n_b, from 3F = 2E − n_b."),
+        (2 * np.pi * chi + 0.5 * np.pi * n_b, "a factor ½ too small in the boundary term: "
+         "solve 3F = 2E − n_b for πF (πF = 2πE − 2πF − π n_b)."),
+        (np.pi * chi + np.pi * n_b, "a factor 2 is missing in front of χ: Σ_v 2π = 2πV and "
+         "Σ_v Σθ = πF."),
+    ]
+
+
+@ex.add("random χ and numbers of boundary vertices: equals 2πχ + π n_b",
+        hint="sum 2π − Σθ over all vertices: 2πV − πF; eliminate F with 3F = 2E − n_b.")
+def _(answer):
+    rng = np.random.default_rng(5)
+    chi = rng.integers(-6, 3, 40).astype(float)
+    n_b = rng.integers(0, 60, 40).astype(float)
+    got = _values(answer, _GB_ARGS, chi, n_b)
+    _diagnose(got, 2 * np.pi * chi + np.pi * n_b, _gb_wrong_forms(chi, n_b))
+
+
+def _gb_meshes():
+    V, F = icosphere(2)
+    keep = (V[F][:, :, 2] > -0.2).all(axis=1)
+    used, Fc = np.unique(F[keep], return_inverse=True)
+    return {"a spherical cap (a disk)": (V[used], Fc.reshape(-1, 3)),
+            "an open cylinder": cylinder(12, 3, diagonal="random", seed=4),
+            "a height field": _height_field(6),
+            "a torus (closed)": torus(1, 0.4, 12, 6)}
+
+
+@ex.add("on meshes: equals ddg.angle_defect(V, F).sum() on a spherical cap, an open cylinder, "
+        "a height field and a torus",
+        hint="on a closed mesh n_b = 0; on an open one every boundary vertex counts.")
+def _(answer):
+    for name, (V, F) in _gb_meshes().items():
+        topo = Topology(F)
+        chi = np.array([float(topo.euler_characteristic)])
+        n_b = np.array([float(topo.is_boundary_vertex.sum())])
+        got = _values(answer, _GB_ARGS, chi, n_b)
+        want = np.array([angle_defect(V, F).sum()])
+        try:
+            _diagnose(got, want, _gb_wrong_forms(chi, n_b))
+        except AssertionError as err:
+            raise AssertionError(f"on {name} (χ = {chi[0]:.0f}, n_b = {n_b[0]:.0f}): {err}") from None
+
+
+@ex.add("flat fans over regular n-gons (χ = 1, n_b = n = 3, …, 12): the centre has defect 0, "
+        "each rim vertex π + 2π/n",
+        hint="a boundary vertex's 2π − Σθ is its geodesic curvature π − Σθ plus π.")
+def _(answer):
+    n_b = np.arange(3, 13, dtype=float)
+    chi = np.ones_like(n_b)
+    got = _values(answer, _GB_ARGS, chi, n_b)
+    want = []
+    for n in range(3, 13):
+        t = 2 * np.pi * np.arange(n) / n
+        V = np.vstack([[0.0, 0, 0], np.column_stack([np.cos(t), np.sin(t), np.zeros(n)])])
+        k = np.arange(n)
+        F = np.column_stack([np.zeros(n, int), 1 + k, 1 + (k + 1) % n])
+        want.append(angle_defect(V, F).sum())
+    _diagnose(got, np.array(want), _gb_wrong_forms(chi, n_b))
+
+
+# cone-angle-defect --------------------------------------------------------------------
+
+ex = exercise("cone-angle-defect",
+              "derivation: the angle defect of the apex of a cone of half-opening angle α",
+              CHAPTER)
+
+
+def _cone_wrong_forms(alpha):
+    return [
+        (2 * np.pi * (1 - np.cos(alpha)), "sine and cosine are swapped: unroll the cone; its "
+         "base circle has radius s·sin α for the slant length s (α is measured from the "
+         "axis), so the sector angle is 2π sin α."),
+        (2 * np.pi * np.sin(alpha), "this is the angle sum Σθ at the apex (the unrolled "
+         "sector); the defect is 2π minus it."),
+        (np.pi * (1 - np.sin(alpha)), "a factor 2 is missing: the defect is 2π − (sector "
+         "angle), and the sector angle is 2π sin α."),
+        (2 * np.pi * (1 - np.sin(2 * alpha)), "α is the half-opening angle (axis to side); "
+         "2α is the full opening angle."),
+        (-2 * np.pi * (1 - np.sin(alpha)), "wrong sign: a cone point is positively curved, "
+         "its angles add up to less than 2π."),
+    ]
+
+
+@ex.add("random half-opening angles α ∈ (0, π/2): equals 2π(1 − sin α)",
+        hint="unroll the cone into a sector of radius s (the slant length); its arc is the "
+             "base circle, of length 2π s sin α.")
+def _(answer):
+    alpha = np.random.default_rng(8).uniform(0.05, 1.5, 50)
+    _diagnose(_values(answer, ("alpha",), alpha), 2 * np.pi * (1 - np.sin(alpha)),
+              _cone_wrong_forms(alpha))
+
+
+def _pyramid(n, alpha):
+    """A right pyramid with a regular n-gon base inscribed in the circle of a cone of
+    half-opening angle alpha (apex at the origin, slant length 1), with its base fan."""
+    t = 2 * np.pi * np.arange(n) / n
+    rim = np.column_stack([np.sin(alpha) * np.cos(t), np.sin(alpha) * np.sin(t),
+                           np.full(n, -np.cos(alpha))])
+    V = np.vstack([[0.0, 0, 0], rim, [0, 0, -np.cos(alpha)]])
+    k = np.arange(n)
+    F = np.vstack([np.column_stack([np.zeros(n, int), 1 + (k + 1) % n, 1 + k]),
+                   np.column_stack([np.full(n, n + 1), 1 + k, 1 + (k + 1) % n])])
+    return V, F
+
+
+@ex.add("the apex of pyramids over regular n-gons inscribed in the cone: the defect "
+        "converges to your value (n = 400, 800, 1600), with an error falling like 1/n²",
+        hint="the pyramid's apex angles add up to 2n·arcsin(sin α · sin(π/n)), which "
+             "tends to the sector angle 2π sin α.")
+def _(answer):
+    for alpha in (0.3, 0.9, 1.3):
+        got = float(_values(answer, ("alpha",), np.array([alpha]))[0])
+        errs = []
+        for n in (400, 800, 1600):
+            V, F = _pyramid(n, alpha)
+            errs.append(abs(angle_defect(V, F)[0] - got))
+        if not (errs[-1] < 1e-5 and errs[0] / errs[1] > 3.5):
+            _diagnose(np.array([got]), np.array([got + 1.0]),      # name the step if known
+                      [(f[0], f"for α = {alpha} the pyramids disagree: {f[1]}")
+                       for f in _cone_wrong_forms(np.array([alpha]))])
+            raise AssertionError(f"for α = {alpha}: the pyramid apex defects differ from your "
+                                 f"value by {errs[0]:.2e}, {errs[1]:.2e}, {errs[2]:.2e} "
+                                 f"(n = 400, 800, 1600), which does not fall like 1/n².")
+
+
+@ex.add("limits: 0 for a flat cone (α = π/2) and 2π for a needle (α → 0)",
+        hint="at α = π/2 the cone is a plane; at α → 0 the unrolled sector closes up.")
+def _(answer):
+    got = _values(answer, ("alpha",), np.array([np.pi / 2, 1e-9]))
+    if not (abs(got[0]) < 1e-9 and abs(got[1] - 2 * np.pi) < 1e-6):
+        raise AssertionError(f"your formula gives {got[0]:.6g} at α = π/2 and {got[1]:.6g} at "
+                             f"α → 0; a plane has no defect and a needle the whole 2π.")
