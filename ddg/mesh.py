@@ -467,7 +467,8 @@ class Topology:
 
     Everything here depends on ``F`` only, so one ``Topology`` serves any number of
     vertex positions (smoothing, shells and shell space change ``V`` and never ``F``).
-    All arrays are read-only; the object cannot be modified after construction.
+    All arrays are read-only, and ``F`` is a private copy of the array given (editing that
+    array afterwards changes nothing here); the object cannot be modified after construction.
 
     Parameters
     ----------
@@ -528,7 +529,9 @@ class Topology:
     )
 
     def __init__(self, F, n_vertices: int | None = None):
-        F = as_faces(F, n_vertices)
+        # a private copy: the cached connectivity must not go stale when the caller
+        # edits their array afterwards
+        F = np.array(as_faces(F, n_vertices), dtype=np.int64, order="C", copy=True)
         n = int(F.max()) + 1 if n_vertices is None else int(n_vertices)
         m = F.shape[0]
         repeated = (F[:, 0] == F[:, 1]) | (F[:, 1] == F[:, 2]) | (F[:, 2] == F[:, 0])

@@ -406,3 +406,21 @@ def test_random_tori_have_genus_one(n_major, n_minor, diagonal, seed):
     t = ddg.Topology(F)
     assert t.genus == 1 and t.n_vertices == n_major * n_minor
     assert (t.valence >= 3).all()
+
+
+# --------------------------------------------------------------------------------------
+# Topology owns its faces; error messages stay short however many offenders there are
+# --------------------------------------------------------------------------------------
+
+def test_topology_keeps_a_private_copy_of_F():
+    V, F = ddg.icosphere(1)
+    F = F.copy()
+    topo = ddg.Topology(F)
+    L_before = ddg.cotan_laplacian(V, topo).toarray()
+    F[0] = F[0, [0, 2, 1]]  # the caller edits their array afterwards
+    F[1, 0] = 0
+    assert not np.shares_memory(topo.F, F)
+    assert not np.array_equal(topo.F, F)
+    np.testing.assert_array_equal(ddg.cotan_laplacian(V, topo).toarray(), L_before)
+    assert not topo.F.flags.writeable
+
