@@ -43,10 +43,16 @@ _MAX_LISTED = 10
 
 
 def _listing(items) -> str:
-    """Short text listing of offending elements: the first few and a count."""
-    items = [tuple(int(x) for x in np.atleast_1d(it)) if np.ndim(it) else int(it) for it in items]
-    shown = ", ".join(str(it) for it in items[:_MAX_LISTED])
-    more = len(items) - _MAX_LISTED
+    """Short text listing of offending elements: the first few and a count.
+
+    Only the shown elements are converted to text, so a listing of millions of offenders
+    costs no more than one of ten.
+    """
+    total = len(items)
+    head = [tuple(int(x) for x in np.atleast_1d(it)) if np.ndim(it) else int(it)
+            for it in items[:_MAX_LISTED]]
+    shown = ", ".join(str(it) for it in head)
+    more = total - _MAX_LISTED
     return shown + (f" and {more} more" if more > 0 else "")
 
 

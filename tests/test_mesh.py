@@ -424,3 +424,30 @@ def test_topology_keeps_a_private_copy_of_F():
     np.testing.assert_array_equal(ddg.cotan_laplacian(V, topo).toarray(), L_before)
     assert not topo.F.flags.writeable
 
+
+@pytest.mark.parametrize("make", [
+    lambda: ddg.Topology([[0, 1, 10**6]]),                               # 10**6 - 1 unreferenced
+    lambda: ddg.validate_mesh(np.zeros((10**6, 3)), [[0, 1, 2]]),        # zero area, unreferenced
+    lambda: ddg.mesh.as_vertices(np.full((10**6, 3), np.nan)),                # 10**6 NaN vertices
+    lambda: ddg.mesh.as_faces(np.full((10**6, 3), -1)),                       # 10**6 faces out of range
+])
+def test_messages_list_a_bounded_number_of_offenders(make):
+    with pytest.raises(ddg.MeshError) as err:
+        make()
+    text = str(err.value)
+    assert len(text) < 400, text
+    assert " more" in text
+
+
+def test_listing_formats_only_what_it_shows():
+    from ddg.mesh import _listing
+
+    class Huge:  # a sequence whose elements cannot all be formatted
+        def __len__(self):
+            return 10**12
+
+        def __getitem__(self, s):
+            assert isinstance(s, slice) and s.stop <= 10
+            return np.arange(s.stop)
+
+    assert _listing(Huge()) == "0, 1, 2, 3, 4, 5, 6, 7, 8, 9 and 999999999990 more"
