@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
+import sympy as sp
 
 import ddg
 from exercise_suite import exercise_suite
@@ -188,6 +190,87 @@ WRONG = {
     "pointwise-gaussian-curvature": [_k_integrated, _k_barycentric, _k_pi, _k_times_area,
                                      _not_implemented],
 }
+
+
+# --------------------------------------------------------------------------------------
+# derivation exercises: a function or a sympy expression
+# --------------------------------------------------------------------------------------
+
+_phi = sp.Symbol("phi")
+
+
+def signed_dihedral_ref(n0, n1, e):
+    return np.arctan2(np.cross(n0, n1) @ e / np.linalg.norm(e), n0 @ n1)
+
+
+REFERENCES["dihedral-theta"] = [sp.pi + _phi, lambda phi: np.pi + phi, sp.Symbol("φ_e") + sp.pi]
+REFERENCES["signed-dihedral-angle"] = [
+    signed_dihedral_ref,
+    lambda n0, n1, e: np.arctan2(np.linalg.det(np.stack([n0, n1, e / np.linalg.norm(e)])),
+                                 float(np.dot(n0, n1))),
+]
+
+THETA_WRONG = {
+    "interior angle": sp.pi - _phi,
+    "no pi": _phi,
+    "unsigned": lambda phi: np.pi + abs(phi),
+    "pi minus unsigned": lambda phi: np.pi - abs(phi),
+    "2 pi minus": 2 * sp.pi - _phi,
+    "two symbols": sp.pi + _phi + sp.Symbol("x"),
+    "not implemented": _not_implemented,
+}
+SIGNED_WRONG = {
+    "unsigned arccos": lambda n0, n1, e: np.arccos(np.clip(n0 @ n1, -1, 1)),
+    "n1 x n0": lambda n0, n1, e: signed_dihedral_ref(n1, n0, e),
+    "signed arccos": lambda n0, n1, e: np.sign(np.cross(n0, n1) @ e) * np.arccos(
+        np.clip(n0 @ n1, -1, 1)),
+    "arcsin": lambda n0, n1, e: np.arcsin(np.cross(n0, n1) @ e / np.linalg.norm(e)),
+    "e not normalised": lambda n0, n1, e: np.arctan2(np.cross(n0, n1) @ e, n0 @ n1),
+    "not implemented": _not_implemented,
+}
+WRONG["dihedral-theta"] = THETA_WRONG
+WRONG["signed-dihedral-angle"] = SIGNED_WRONG
+
+
+@pytest.mark.parametrize("name, label, phrase", [
+    ("dihedral-theta", "interior angle", "interior angle"),
+    ("dihedral-theta", "no pi", "π is missing"),
+    ("dihedral-theta", "unsigned", "sign was dropped"),
+    ("dihedral-theta", "pi minus unsigned", "use the signed"),
+    ("dihedral-theta", "2 pi minus", "2π"),
+    ("signed-dihedral-angle", "unsigned arccos", "unsigned angle"),
+    ("signed-dihedral-angle", "n1 x n0", "sign is reversed"),
+    ("signed-dihedral-angle", "signed arccos", "atan2 instead"),
+    ("signed-dihedral-angle", "arcsin", "arcsin"),
+    ("signed-dihedral-angle", "e not normalised", "divide by the length of e"),
+])
+def test_derivation_hints_name_the_step(name, label, phrase):
+    report = check(name, WRONG[name][label], verbose=False)
+    assert report.status == "failed"
+    assert any(phrase in msg for _, ok, msg in report.results if not ok), str(report)
+
+
+def test_signed_arccos_fails_only_at_small_angles():
+    oks = [ok for _, ok, _ in check("signed-dihedral-angle", SIGNED_WRONG["signed arccos"],
+                                    verbose=False).results]
+    assert oks == [True, True, False, True]
+
+
+def test_theta_relation_on_the_lecture_definition():
+    """Θ_E = π + φ_e, with Θ_E the oriented angle from N(f_e) × E to E × N(f_r) (lecture 004)."""
+    for V, F in (ddg.tetrahedron(), ddg.genus_surface(2, 0), ddg.icosphere(1)):
+        topo = ddg.Topology(F)
+        N = ddg.face_normals(V, topo)
+        inner = topo.interior_edges
+        i, j = topo.edges[inner].T
+        E = V[j] - V[i]
+        u = E / np.linalg.norm(E, axis=1, keepdims=True)
+        a = np.cross(N[topo.edge_faces[inner, 0]], E)
+        b = np.cross(E, N[topo.edge_faces[inner, 1]])
+        theta = np.mod(np.arctan2(np.einsum("ij,ij->i", np.cross(a, b), u),
+                                  np.einsum("ij,ij->i", a, b)), 2 * np.pi)
+        phi = ddg.dihedral_angles(V, topo, signed=True)[inner]
+        np.testing.assert_allclose(theta, np.pi + phi, atol=1e-12)
 
 
 def test_failure_messages_name_the_convention():

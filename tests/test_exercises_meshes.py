@@ -4,6 +4,8 @@ and every single check is failed by at least one deliberately wrong implementati
 from __future__ import annotations
 
 import numpy as np
+import pytest
+import sympy as sp
 
 import ddg
 from exercise_suite import exercise_suite
@@ -126,6 +128,76 @@ WRONG = {
         "not implemented": _not_implemented,
     },
 }
+
+
+# ------------------------------------------------------------------------------------------
+# Derivation exercises: the reader's derived formula, as a function or a sympy expression
+# ------------------------------------------------------------------------------------------
+
+_Vs, _gs, _ks = sp.symbols("V g k")
+
+REFERENCE["closed-mesh-faces"] = [2 * _Vs - 4 + 4 * _gs, lambda V, g: 2 * (V - (2 - 2 * g)),
+                                  sp.Symbol("n") * 2 + 4 * _gs - 4]
+REFERENCE["loop-beta"] = [
+    (sp.Rational(5, 8) - (sp.Rational(3, 8) + sp.cos(2 * sp.pi / _ks) / 4) ** 2) / _ks,
+    lambda k: ddg.loop_beta(k),
+    lambda k: (5 / 8 - (3 / 8 + np.cos(2 * np.pi / k) / 4) ** 2) / k,
+]
+
+FACES_WRONG = {
+    "genus ignored": 2 * _Vs - 4,
+    "sign of g": 2 * _Vs - 4 - 4 * _gs,
+    "2V - chi": lambda V, g: 2 * V - 2 + 2 * g,
+    "asymptotic 2V": lambda V, g: 2 * V,
+    "E = 3F": (_Vs - 2 + 2 * _gs) / 2,
+    "edges instead of faces": 3 * _Vs - 6 + 6 * _gs,
+    "wrong symbol": 2 * sp.Symbol("x") - 4 + 4 * _gs,
+    "not implemented": _not_implemented,
+}
+BETA_WRONG = {
+    "Warren": lambda k: 3 / 16 if k == 3 else 3 / (8 * k),
+    "Warren (sympy)": sp.Piecewise((sp.Rational(3, 16), sp.Eq(_ks, 3)), (3 / (8 * _ks), True)),
+    "missing 1/k": sp.Rational(5, 8) - (sp.Rational(3, 8) + sp.cos(2 * sp.pi / _ks) / 4) ** 2,
+    "pi/k": lambda k: (5 / 8 - (3 / 8 + np.cos(np.pi / k) / 4) ** 2) / k,
+    "no square": lambda k: (5 / 8 - (3 / 8 + np.cos(2 * np.pi / k) / 4)) / k,
+    "minus": lambda k: (5 / 8 - (3 / 8 - np.cos(2 * np.pi / k) / 4) ** 2) / k,
+    "constant 1/16": lambda k: 1 / 16,
+    "not implemented": _not_implemented,
+}
+WRONG["closed-mesh-faces"] = FACES_WRONG
+WRONG["loop-beta"] = BETA_WRONG
+
+
+@pytest.mark.parametrize("name, label, phrase", [
+    ("closed-mesh-faces", "genus ignored", "genus 0"),
+    ("closed-mesh-faces", "sign of g", "sign of the genus"),
+    ("closed-mesh-faces", "2V - chi", "F = 2(V − χ)"),
+    ("closed-mesh-faces", "asymptotic 2V", "asymptotic"),
+    ("closed-mesh-faces", "E = 3F", "E = 3F/2"),
+    ("closed-mesh-faces", "edges instead of faces", "number of edges"),
+    ("closed-mesh-faces", "wrong symbol", "write it in V, g"),
+    ("loop-beta", "Warren", "Warren"),
+    ("loop-beta", "Warren (sympy)", "Warren"),
+    ("loop-beta", "missing 1/k", "1/k is missing"),
+    ("loop-beta", "pi/k", "not π/k"),
+    ("loop-beta", "no square", "squared"),
+    ("loop-beta", "minus", "with a plus"),
+    ("loop-beta", "constant 1/16", "k = 6 only"),
+])
+def test_derivation_hints_name_the_step(name, label, phrase):
+    report = check(name, WRONG[name][label], verbose=False)
+    assert report.status == "failed"
+    assert any(phrase in msg for _, ok, msg in report.results if not ok), str(report)
+
+
+def test_warren_passes_only_where_it_agrees_with_loop():
+    results = check("loop-beta", BETA_WRONG["Warren"], verbose=False).results
+    assert [ok for _, ok, _ in results] == [True, False, False, False]
+
+
+@pytest.mark.parametrize("name", ["closed-mesh-faces", "loop-beta"])
+def test_derivation_stub_is_not_attempted(name):
+    assert check(name, _not_implemented, verbose=False).status == "not attempted"
 
 
 def _chapter_exercises():

@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
+import sympy as sp
 
 import ddg
 from exercise_suite import exercise_suite
-from ddg.exercises import list_exercises
+from ddg.exercises import check, list_exercises
 
 CHAPTER = "How to use this book"
 
@@ -123,11 +125,82 @@ WRONG = {
 }
 
 
+# --------------------------------------------------------------------------------------
+# derivation exercises: a function or a sympy expression
+# --------------------------------------------------------------------------------------
+
+_a, _b, _c = sp.symbols("a b c")
+_s = (_a + _b + _c) / 2
+
+
+def cot_ref(u, v):
+    return (u @ v) / np.linalg.norm(np.cross(u, v))
+
+
+REFERENCES["heron-area"] = [
+    sp.sqrt(_s * (_s - _a) * (_s - _b) * (_s - _c)),
+    sp.sqrt((_a + _b + _c) * (-_a + _b + _c) * (_a - _b + _c) * (_a + _b - _c)) / 4,
+    lambda a, b, c: 0.25 * np.sqrt(max(0.0, 2 * (a * a * b * b + b * b * c * c + c * c * a * a)
+                                       - (a ** 4 + b ** 4 + c ** 4))),
+]
+REFERENCES["corner-cotangent"] = [
+    cot_ref,
+    lambda u, v: float(np.dot(u, v)) / float(np.sqrt(np.sum(np.cross(u, v) ** 2))),
+]
+
+_P = (_a + _b + _c) * (-_a + _b + _c) * (_a - _b + _c) * (_a + _b - _c)
+HERON_WRONG = {
+    "area squared": _P / 16,
+    "missing 1/4": sp.sqrt(_P),
+    "missing 1/2": sp.sqrt(_P) / 2,
+    "s is the perimeter": (lambda s: sp.sqrt(s * (s - _a) * (s - _b) * (s - _c)))(_a + _b + _c),
+    "right angle": _a * _b / 2,
+    "not implemented": _not_implemented,
+}
+COT_WRONG = {
+    "cosine": lambda u, v: u @ v / (np.linalg.norm(u) * np.linalg.norm(v)),
+    "tangent": lambda u, v: np.linalg.norm(np.cross(u, v)) / (u @ v),
+    "absolute value": lambda u, v: abs(cot_ref(u, v)),
+    "negated": lambda u, v: -cot_ref(u, v),
+    "squared cross": lambda u, v: (u @ v) / np.linalg.norm(np.cross(u, v)) ** 2,
+    "through arccos": lambda u, v: (lambda t: np.cos(t) / np.sin(t))(
+        np.arccos(np.clip(u @ v / (np.linalg.norm(u) * np.linalg.norm(v)), -1, 1))),
+    "not implemented": _not_implemented,
+}
+WRONG["heron-area"] = HERON_WRONG
+WRONG["corner-cotangent"] = COT_WRONG
+
+
+@pytest.mark.parametrize("name, label, phrase", [
+    ("heron-area", "area squared", "That is A²"),
+    ("heron-area", "missing 1/4", "the ¼ is missing"),
+    ("heron-area", "missing 1/2", "the ½ is missing"),
+    ("heron-area", "s is the perimeter", "semi-perimeter"),
+    ("heron-area", "right angle", "right angle"),
+    ("corner-cotangent", "cosine", "That is cos θ"),
+    ("corner-cotangent", "tangent", "That is tan θ"),
+    ("corner-cotangent", "absolute value", "negative cotangent"),
+    ("corner-cotangent", "negated", "sign is reversed"),
+    ("corner-cotangent", "squared cross", "not by its square"),
+    ("corner-cotangent", "through arccos", "loses digits"),
+])
+def test_derivation_hints_name_the_step(name, label, phrase):
+    report = check(name, WRONG[name][label], verbose=False)
+    assert report.status == "failed"
+    assert any(phrase in msg for _, ok, msg in report.results if not ok), str(report)
+
+
+@pytest.mark.parametrize("name", ["heron-area", "corner-cotangent"])
+def test_derivation_stub_is_not_attempted(name):
+    assert check(name, _not_implemented, verbose=False).status == "not attempted"
+
+
 def test_exercise_list_shows_the_warmups_in_their_chapter():
     chapters = {name: chapter for name, chapter, _ in list_exercises()}
-    assert all(chapters[n] == CHAPTER for n in ("count-elements", "mesh-area", "edge-lengths"))
+    assert all(chapters[n] == CHAPTER for n in ("count-elements", "mesh-area", "edge-lengths",
+                                               "heron-area", "corner-cotangent"))
 
 
 (test_every_exercise_of_the_chapter_is_tested, test_reference_solution_passes,
  test_wrong_solution_fails, test_every_check_is_failed_by_some_wrong_solution) = exercise_suite(
-    CHAPTER, REFERENCES, WRONG, min_exercises=3)  # plus "face-normals" of the normals chapter
+    CHAPTER, REFERENCES, WRONG, min_exercises=5)  # plus "face-normals" of the normals chapter

@@ -11,12 +11,18 @@ name                              the reader implements
                                   traversing it in opposite directions?
 ``pointwise-gaussian-curvature``  ``fn(V, F) -> (n,)``: the angle defect divided by the mixed
                                   vertex area
+``dihedral-theta``                derivation: lecture 004's bending angle ``Θ_E`` as a function
+                                  (or sympy expression) of the signed dihedral angle ``φ_e``
+``signed-dihedral-angle``         derivation: ``fn(n0, n1, e) -> float``, the signed dihedral
+                                  angle from the two unit normals and the edge vector
 ================================  ===============================================================
 
 Every check compares with a value worked out by hand or with ``ddg``'s own implementation
 (:class:`ddg.Topology`, :func:`ddg.inspect_mesh`, :func:`ddg.gaussian_curvature`) on
 generated meshes with fixed seeds, and raises ``AssertionError`` with a message that says
-what differed.
+what differed. The derivation exercises compare the reader's formula with the truth on random
+inputs and recognise the typical wrong answers (the interior angle π − φ_e, a lost sign, arccos
+instead of atan2, ...), naming the step that went wrong.
 """
 
 from __future__ import annotations
@@ -24,6 +30,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..curvature import gaussian_curvature
+from ..geometry import dihedral_angles, face_normals
 from ..mesh import Topology
 from ..shapes import (
     cylinder,
@@ -376,3 +383,254 @@ def _(fn):
     for name, (V, F) in (("noisy icosphere", (V, F)), ("torus", (Vt, Ft))):
         _close(_call_vf(fn, V, F, (len(V),), "K"), gaussian_curvature(V, F), 1e-9,
                f"K on the {name}", rel=True)
+
+
+# --------------------------------------------------------------------------------------
+# derivation exercises: the answer is a function or a sympy expression
+# (helpers also used by :mod:`ddg.exercises.warmup` and :mod:`ddg.exercises.meshes`)
+# --------------------------------------------------------------------------------------
+
+def _derived(answer, names):
+    """The reader's derived quantity as a function of ``len(names)`` numbers.
+
+    ``answer`` is a function or a sympy expression. An expression's free symbols must be
+    among ``names`` (each an argument, spelled as in the exercise box, or a tuple of
+    accepted spellings); an expression in a single symbol is accepted whatever its name
+    when the quantity has a single argument.
+    """
+    if callable(answer) and not type(answer).__module__.startswith("sympy"):
+        return answer
+    import sympy as sp
+
+    expr = sp.sympify(answer)
+    spellings = [n if isinstance(n, tuple) else (n,) for n in names]
+    free = sorted(expr.free_symbols, key=str)
+    if len(spellings) == 1 and len(free) == 1:
+        args = free
+    else:
+        by_name = {s.name: s for s in free}
+        unknown = [s.name for s in free if not any(s.name in sp_ for sp_ in spellings)]
+        if unknown:
+            raise AssertionError(f"your expression uses the symbol(s) {unknown}; write it in "
+                                 f"{', '.join(s[0] for s in spellings)}.")
+        args = [next((by_name[n] for n in sp_ if n in by_name), sp.Dummy(sp_[0]))
+                for sp_ in spellings]
+    f = sp.lambdify(args, expr, modules="numpy")
+    return lambda *x: f(*x)
+
+
+def _value(fn, args, what):
+    """``fn(*args)`` as one finite float."""
+    out = fn(*args)
+    if np.ndim(out) != 0:
+        raise AssertionError(f"{what}: return one number, got an array of shape "
+                             f"{np.shape(out)}.")
+    try:
+        v = complex(out)
+    except (TypeError, ValueError):
+        raise AssertionError(f"{what}: return a number, got {type(out).__name__}.") from None
+    if abs(v.imag) > 1e-12 * max(1.0, abs(v.real)) or not np.isfinite(v.real):
+        raise AssertionError(f"{what}: the value at {_fmt_args(args)} is {out} (not a finite "
+                             f"real number).")
+    return v.real
+
+
+def _fmt_args(args):
+    def one(a):
+        if np.ndim(a):
+            return np.round(np.asarray(a, float), 4).tolist()
+        return f"{float(a):.6g}"
+    return "(" + ", ".join(str(one(a)) for a in args) + ")"
+
+
+def _match(got, want, rtol, atol):
+    got, want = np.asarray(got, float), np.asarray(want, float)
+    return bool(np.all(np.abs(got - want) <= atol + rtol * np.abs(want)))
+
+
+def _compare_derived(fn, inputs, truth, wrong, what, rtol=1e-9, atol=1e-12):
+    """Compare the reader's ``fn`` with ``truth`` on the argument tuples ``inputs``.
+
+    On a mismatch, each ``(wrong_fn, explanation)`` of ``wrong`` that reproduces the reader's
+    values is named in the message: the explanation says which step of the derivation went
+    wrong.
+    """
+    got = [_value(fn, a, what) for a in inputs]
+    want = [float(truth(*a)) for a in inputs]
+    if _match(got, want, rtol, atol):
+        return
+    k = int(np.argmax(np.abs(np.subtract(got, want)) - rtol * np.abs(want)))
+    where = (f"{what}: at {_fmt_args(inputs[k])} your answer gives {got[k]:.10g}, expected "
+             f"{want[k]:.10g}.")
+    for wrong_fn, explanation in wrong:
+        with np.errstate(all="ignore"):
+            try:
+                values = [float(wrong_fn(*a)) for a in inputs]
+            except (ValueError, ZeroDivisionError, OverflowError):
+                continue
+        if _match(got, values, 1e-7, 1e-12):
+            raise AssertionError(f"{where} {explanation}")
+    raise AssertionError(where)
+
+
+# --------------------------------------------------------------------------------------
+# dihedral-theta (derivation)
+# --------------------------------------------------------------------------------------
+
+ex = exercise("dihedral-theta", "lecture 004's bending angle Θ_E in terms of the signed "
+              "dihedral angle φ_e", CHAPTER)
+
+_THETA_HINT = ("Θ_E is the angle between the two triangles measured so that a flat hinge "
+               "gives π, a ridge (φ_e > 0) more than π and a ravine (φ_e < 0) less than π; "
+               "write it with the signed φ_e.")
+
+_THETA_WRONG = [
+    (lambda p: np.pi - p, "That is π − φ_e, the interior angle between the two triangles, "
+                          "measured inside the solid; Θ_E is measured on the other side, so it "
+                          "exceeds π on a ridge (where lecture 004's H_E > 0)."),
+    (lambda p: p, "That is φ_e itself: the π is missing (Θ_E = π when the normals are "
+                  "parallel)."),
+    (lambda p: np.pi + abs(p), "That is π + |φ_e|: the sign was dropped; in a ravine φ_e < 0 "
+                               "and Θ_E < π."),
+    (lambda p: np.pi - abs(p), "That is π − |φ_e|: it is below π on ridges and ravines alike; "
+                               "use the signed φ_e."),
+    (lambda p: 2 * np.pi - p, "That is 2π − φ_e: the flat hinge would have Θ_E = 2π."),
+]
+
+
+def _theta_fn(answer):
+    return _derived(answer, [("phi", "varphi", "phi_e", "φ", "φ_e")])
+
+
+def _phis(V, F):
+    topo = Topology(F)
+    return dihedral_angles(V, topo, signed=True)[topo.interior_edges]
+
+
+@ex.add("a flat hinge has Θ_E = π; every edge of the convex tetrahedron (φ_e ≈ 109.47°) has "
+        "Θ_E > π", hint=_THETA_HINT)
+def _(fn):
+    fn = _theta_fn(fn)
+    _compare_derived(fn, [(0.0,)], lambda p: np.pi + p, _THETA_WRONG, "flat hinge")
+    phi = _phis(*tetrahedron())
+    _compare_derived(fn, [(float(p),) for p in phi[:2]], lambda p: np.pi + p, _THETA_WRONG,
+                     "tetrahedron edge")
+
+
+@ex.add("a ravine — the hinge of the page folded upwards, φ_e < 0 — has Θ_E < π",
+        hint=_THETA_HINT)
+def _(fn):
+    fn = _theta_fn(fn)
+    phis = [float(_phis(*_hinge(h))[0]) for h in (0.1, 0.3, 1.0, 3.0)]
+    assert all(p < 0 for p in phis)
+    _compare_derived(fn, [(p,) for p in phis], lambda p: np.pi + p, _THETA_WRONG,
+                     "ravine hinge")
+
+
+@ex.add("40 random hinges of both kinds (seed 11): Θ_E = π + φ_e up to rounding",
+        hint=_THETA_HINT)
+def _(fn):
+    fn = _theta_fn(fn)
+    phis = np.random.default_rng(11).uniform(-3.1, 3.1, 40)
+    _compare_derived(fn, [(float(p),) for p in phis], lambda p: np.pi + p, _THETA_WRONG,
+                     "random hinge")
+
+
+# --------------------------------------------------------------------------------------
+# signed-dihedral-angle (derivation)
+# --------------------------------------------------------------------------------------
+
+ex = exercise("signed-dihedral-angle", "the signed dihedral angle φ_e from the normals n0, n1 "
+              "and the edge vector e = x_j − x_i", CHAPTER)
+
+_SIGNED_HINT = ("n0 · n1 = cos φ_e and (n0 × n1) · e / ‖e‖ = sin φ_e (both normals are "
+                "perpendicular to e); φ_e = atan2(sin φ_e, cos φ_e).")
+
+
+def _signed_truth(n0, n1, e):
+    return np.arctan2(np.cross(n0, n1) @ e / np.linalg.norm(e), n0 @ n1)
+
+
+_SIGNED_WRONG = [
+    (lambda n0, n1, e: np.arccos(np.clip(n0 @ n1, -1, 1)),
+     "That is the unsigned angle arccos(n0 · n1): give it the sign of (n0 × n1) · e."),
+    (lambda n0, n1, e: -_signed_truth(n0, n1, e),
+     "The sign is reversed: the convention is (n0 × n1) · (x_j − x_i), with n0 the normal of "
+     "the face that runs i → j (not n1 × n0, not x_i − x_j)."),
+    (lambda n0, n1, e: np.sign(np.cross(n0, n1) @ e) * np.arccos(np.clip(n0 @ n1, -1, 1)),
+     "arccos(n0 · n1) loses about half of the digits when φ_e is small (n0 · n1 is within "
+     "1e-14 of 1): combine sine and cosine with atan2 instead."),
+    (lambda n0, n1, e: np.arcsin(np.clip(np.cross(n0, n1) @ e / np.linalg.norm(e), -1, 1)),
+     "arcsin of the sine only covers (−90°, 90°): a sharp fold needs the cosine as well "
+     "(atan2)."),
+    (lambda n0, n1, e: np.arctan2(np.cross(n0, n1) @ e, n0 @ n1),
+     "(n0 × n1) · e is ‖e‖ sin φ_e: divide by the length of e."),
+]
+
+
+def _hinge_normals(phi, seed):
+    """Unit normals n0 ⟂ e and n1 = n0 rotated by phi about e, and e of random length."""
+    rng = np.random.default_rng(seed)
+    e = rng.standard_normal(3) * rng.uniform(0.2, 3.0)
+    u = e / np.linalg.norm(e)
+    n0 = np.cross(u, rng.standard_normal(3))
+    n0 /= np.linalg.norm(n0)
+    n1 = np.cos(phi) * n0 + np.sin(phi) * np.cross(u, n0)
+    return n0, n1, e
+
+
+def _signed_inputs(V, F):
+    topo = Topology(F)
+    N = face_normals(V, topo)
+    inner = topo.interior_edges
+    ef, (i, j) = topo.edge_faces[inner], topo.edges[inner].T
+    return [(N[a], N[b], V[y] - V[x]) for a, b, x, y in zip(ef[:, 0], ef[:, 1], i, j)]
+
+
+def _call_signed(fn):
+    return lambda n0, n1, e: call_on_copies(fn, n0, n1, e)
+
+
+@ex.add("the hinges of the page: folded up (a ravine) negative, folded down (a ridge) "
+        "positive; the tetrahedron's edges +109.47°", hint=_SIGNED_HINT)
+def _(fn):
+    fn = _call_signed(fn)
+    for h in (0.3, -0.3, 1.5, -1.5):
+        _compare_derived(fn, _signed_inputs(*_hinge(h)), _signed_truth, _SIGNED_WRONG,
+                         f"hinge with h = {h}")
+    _compare_derived(fn, _signed_inputs(*tetrahedron()), _signed_truth, _SIGNED_WRONG,
+                     "tetrahedron edge")
+
+
+@ex.add("random hinges, φ_e from −179° to 179°, edge vectors of any length (seed 12)",
+        hint=_SIGNED_HINT)
+def _(fn):
+    fn = _call_signed(fn)
+    phis = np.radians(np.linspace(-179, 179, 15))
+    _compare_derived(fn, [_hinge_normals(p, 12 + k) for k, p in enumerate(phis)],
+                     _signed_truth, _SIGNED_WRONG, "random hinge", rtol=1e-9)
+
+
+@ex.add("nearly flat edges, |φ_e| from 1e-5 to 1e-8: full relative accuracy",
+        hint=_SIGNED_HINT)
+def _(fn):
+    fn = _call_signed(fn)
+    phis = [1e-5, -3e-6, 1e-7, -2e-8]
+    _compare_derived(fn, [_hinge_normals(p, 40 + k) for k, p in enumerate(phis)],
+                     _signed_truth, _SIGNED_WRONG, "nearly flat hinge", rtol=1e-6, atol=0.0)
+
+
+@ex.add("equals ddg.dihedral_angles(V, F, signed=True) on every interior edge of the genus-2 "
+        "slab (ridges and ravines) and a noisy icosphere", hint=_SIGNED_HINT)
+def _(fn):
+    fn = _call_signed(fn)
+    Vi, Fi = icosphere(1)
+    Vi = Vi * (1 + 0.15 * np.random.default_rng(13).uniform(-1, 1, (len(Vi), 1)))
+    for name, (V, F) in (("genus-2 slab", genus_surface(2, 0)), ("noisy icosphere", (Vi, Fi))):
+        inputs = _signed_inputs(V, F)
+        want = _phis(V, F)
+        got = [_value(fn, a, name) for a in inputs]
+        bad = np.flatnonzero(np.abs(np.subtract(got, want)) > 1e-9)
+        if bad.size:
+            _compare_derived(fn, [inputs[b] for b in bad[:5]], _signed_truth, _SIGNED_WRONG,
+                             f"{name} ({bad.size} of {len(want)} interior edges differ)")

@@ -9,6 +9,10 @@ name                       the reader implements
 ``one-ring``               ``one_ring(topo, v) -> (valence,) int array``: the neighbours of ``v``
                            counter-clockwise, by walking halfedges
 ``loop-odd-vertex``        ``odd_vertices(V, topo) -> (n_e, 3) array``: Loop's odd (edge) vertices
+``closed-mesh-faces``      derivation: the number of faces of a closed mesh with ``V`` vertices and
+                           genus ``g``, a function of ``(V, g)`` or a sympy expression in ``V, g``
+``loop-beta``              derivation: Loop's weight ``β_k`` of an even vertex of valence ``k``, a
+                           function of ``k`` or a sympy expression in ``k``
 =========================  ====================================================================
 
 Every check compares with worked examples or with ``ddg``'s own implementation
@@ -24,6 +28,7 @@ from functools import lru_cache
 import numpy as np
 
 from . import exercise
+from .conventions import _compare_derived, _derived
 
 __all__: list[str] = []
 
@@ -420,3 +425,161 @@ def _(fn):
         raise AssertionError(
             "odd(3 V + t) must equal 3 odd(V) + t for a translation t; the largest "
             f"difference is {np.abs(b - (3.0 * a + shift)).max() if a.shape == b.shape else 'a shape mismatch'}.")
+
+
+# ------------------------------------------------------------------------------------------
+# closed-mesh-faces (derivation)
+# ------------------------------------------------------------------------------------------
+
+ex = exercise("closed-mesh-faces", "derivation: the number of faces F of a closed triangle "
+              "mesh with V vertices and genus g", CHAPTER)
+
+_FACES_HINT = ("Two facts: Euler's formula V − E + F = χ = 2 − 2g, and 2E = 3F on a closed "
+               "triangle mesh (each face has three edges, each edge two faces). Eliminate E.")
+
+_FACES_WRONG = [
+    (lambda V, g: 2 * V - 4, "That is the count for genus 0: the genus enters through "
+                             "χ = 2 − 2g."),
+    (lambda V, g: 2 * V - 4 - 4 * g, "The sign of the genus is wrong: χ = 2 − 2g, and "
+                                     "F = 2V − 2χ."),
+    (lambda V, g: 2 * V - 2 + 2 * g, "That is 2V − χ: from V − 3F/2 + F = χ it follows that "
+                                     "V − F/2 = χ, so F = 2(V − χ)."),
+    (lambda V, g: 2 * V, "That is the asymptotic count F ≈ 2V: the constant from χ is "
+                         "missing."),
+    (lambda V, g: (V - 2 + 2 * g) / 2, "Every edge lies in two faces: the 3F corners of the "
+                                       "faces count each edge twice, so E = 3F/2, not 3F."),
+    (lambda V, g: 3 * V - 6 + 6 * g, "That is the number of edges E = 3V − 3χ, not of "
+                                     "faces."),
+]
+
+
+def _faces_fn(answer):
+    return _derived(answer, [("V", "n", "n_V", "v"), ("g",)])
+
+
+def _faces_truth(V, g):
+    return 2 * V - 4 + 4 * g
+
+
+def _mesh_counts(meshes):
+    import ddg
+
+    inputs, table = [], {}
+    for V, F in meshes:
+        t = ddg.Topology(F, len(V))
+        key = (float(t.n_vertices), float(t.genus))
+        inputs.append(key)
+        table[key] = t.n_faces
+    return inputs, (lambda V, g: table[(V, g)])
+
+
+@ex.add("genus 0: the tetrahedron (V = 4, F = 4), the octahedron (6, 8) and icospheres",
+        hint=_FACES_HINT)
+def _(fn):
+    import ddg
+
+    fn = _faces_fn(fn)
+    inputs, truth = _mesh_counts([_mesh("tetrahedron"), _mesh("octahedron")]
+                                 + [ddg.icosphere(s) for s in range(4)])
+    _compare_derived(fn, inputs, truth, _FACES_WRONG, "genus-0 mesh", atol=1e-9)
+
+
+@ex.add("genus 1 to 3: tori and the genus-2 and genus-3 surfaces of ddg", hint=_FACES_HINT)
+def _(fn):
+    import ddg
+
+    fn = _faces_fn(fn)
+    inputs, truth = _mesh_counts([ddg.torus(n_major=8, n_minor=6), ddg.torus(),
+                                  ddg.genus_surface(2, 0), ddg.genus_surface(2, 1),
+                                  ddg.genus_surface(3, 0)])
+    _compare_derived(fn, inputs, truth, _FACES_WRONG, "closed mesh of genus ≥ 1", atol=1e-9)
+
+
+@ex.add("25 random (V, g), V up to 10⁶ and g up to 50 (seed 31): F = 2V − 4 + 4g",
+        hint=_FACES_HINT)
+def _(fn):
+    fn = _faces_fn(fn)
+    rng = np.random.default_rng(31)
+    inputs = [(float(rng.integers(100, 10 ** 6)), float(rng.integers(0, 51))) for _ in range(25)]
+    _compare_derived(fn, inputs, _faces_truth, _FACES_WRONG, "random (V, g)", atol=1e-6)
+
+
+# ------------------------------------------------------------------------------------------
+# loop-beta (derivation)
+# ------------------------------------------------------------------------------------------
+
+ex = exercise("loop-beta", "derivation: Loop's weight β_k of an even vertex of valence k",
+              CHAPTER)
+
+_BETA_HINT = ("β_k = (1/k)(5/8 − (3/8 + ¼ cos(2π/k))²): Loop chose it so that the "
+              "contraction λ_k = 5/8 − kβ_k of the theorem equals μ_k², the square of "
+              "μ_k = 3/8 + ¼ cos(2π/k).")
+
+
+def _loop_truth(k):
+    return (5 / 8 - (3 / 8 + np.cos(2 * np.pi / k) / 4) ** 2) / k
+
+
+def _warren(k):
+    return 3 / 16 if k == 3 else 3 / (8 * k)
+
+
+_BETA_WRONG = [
+    (_warren, "That is Warren's simplified weight (β_3 = 3/16, β_k = 3/(8k) for k > 3), a "
+              "documented alternative: it agrees with Loop's at k = 3 and k = 6 but not "
+              "elsewhere, and with it λ_k = 5/8 − kβ_k is no longer μ_k², so the rates of the "
+              "chapter's theorem change. The exercise asks for Loop's β_k."),
+    (lambda k: k * _loop_truth(k), "That is kβ_k: the factor 1/k is missing (β_k is the "
+                                   "weight of each of the k neighbours)."),
+    (lambda k: (5 / 8 - (3 / 8 + np.cos(np.pi / k) / 4) ** 2) / k,
+     "The angle is 2π/k (k neighbours around a full turn), not π/k."),
+    (lambda k: (5 / 8 - (3 / 8 + np.cos(2 * np.pi / k) / 4)) / k,
+     "The bracket 3/8 + ¼ cos(2π/k) is squared in Loop's formula."),
+    (lambda k: (5 / 8 - (3 / 8 - np.cos(2 * np.pi / k) / 4) ** 2) / k,
+     "It is 3/8 + ¼ cos(2π/k), with a plus: at k = 6 that is μ_6 = 1/2."),
+    (lambda k: 1 / 16, "β_k depends on the valence; 1/16 is its value at k = 6 only."),
+]
+
+
+def _beta_fn(answer):
+    return _derived(answer, [("k", "n")])
+
+
+@ex.add("the regular vertex: β_6 = 1/16 (lecture 004); the valence-3 vertex: β_3 = 3/16",
+        hint=_BETA_HINT)
+def _(fn):
+    fn = _beta_fn(fn)
+    _compare_derived(fn, [(6.0,), (3.0,)], _loop_truth, _BETA_WRONG, "β_k", rtol=1e-12)
+
+
+@ex.add("valences 3 to 40: equals ddg.loop_beta(k)", hint=_BETA_HINT)
+def _(fn):
+    import ddg
+
+    fn = _beta_fn(fn)
+    _compare_derived(fn, [(float(k),) for k in range(3, 41)], lambda k: ddg.loop_beta(k),
+                     _BETA_WRONG, "β_k", rtol=1e-12)
+
+
+@ex.add("the contraction at a vertex, λ_k = 5/8 − kβ_k, equals μ_k² for k = 3 to 12 (the "
+        "chapter's theorem)", hint=_BETA_HINT)
+def _(fn):
+    fn = _beta_fn(fn)
+
+    def lam(beta):
+        return lambda k: 5 / 8 - k * beta(k)
+
+    _compare_derived(lam(fn), [(float(k),) for k in range(3, 13)],
+                     lambda k: (3 / 8 + np.cos(2 * np.pi / k) / 4) ** 2,
+                     [(lam(w), msg) for w, msg in _BETA_WRONG], "λ_k", rtol=1e-12)
+
+
+@ex.add("many neighbours: kβ_k → 3/8 as k grows (k = 10³ to 10⁶)", hint=_BETA_HINT)
+def _(fn):
+    fn = _beta_fn(fn)
+
+    def times_k(beta):
+        return lambda k: k * beta(k)
+
+    _compare_derived(times_k(fn), [(1e3,), (1e4,), (1e6,)], times_k(_loop_truth),
+                     [(times_k(w), msg) for w, msg in _BETA_WRONG], "kβ_k", rtol=1e-9)
