@@ -134,6 +134,52 @@ def vertex_normal_sums(V, F, mode, out):
 
 
 @_jit
+def vertex_normal_terms(V, F, lo, hi, mode, N, W):
+    """Faces ``lo:hi`` of :func:`vertex_normal_sums` as separate terms (for threads).
+
+    ``N[f]`` = the unit normal of ``f`` (``mode`` 1: the cross product) and ``W[f, c]`` =
+    :math:`\alpha_T` at corner ``c``, computed exactly as ``vertex_normal_sums`` does;
+    ``W[f] = 0`` on faces with zero (or non-finite) area, whose number is returned.
+    """
+    bad = 0
+    for f in range(lo, hi):
+        ax, ay, az, bx, by, bz, nx, ny, nz = _edges_and_cross(V, F, f)
+        d = math.sqrt(nx * nx + ny * ny + nz * nz)
+        if not d > 0.0:
+            bad += 1
+            N[f, 0] = N[f, 1] = N[f, 2] = 0.0
+            W[f, 0] = W[f, 1] = W[f, 2] = 0.0
+            continue
+        w0 = w1 = w2 = 1.0
+        if mode != 1:
+            nx /= d
+            ny /= d
+            nz /= d
+        if mode == 2:
+            ex, ey, ez = bx - ax, by - ay, bz - az
+            w0 = math.atan2(d, ax * bx + ay * by + az * bz)
+            w1 = math.atan2(d, -(ax * ex + ay * ey + az * ez))
+            w2 = math.atan2(d, bx * ex + by * ey + bz * ez)
+        N[f, 0], N[f, 1], N[f, 2] = nx, ny, nz
+        W[f, 0], W[f, 1], W[f, 2] = w0, w1, w2
+    return bad
+
+
+@_jit
+def vertex_normal_gather(F, N, W, vlo, vhi, out):
+    """``out[v] += W[f, c] N[f]`` for the corners of vertices ``vlo <= v < vhi``, in face
+    order (the order of :func:`vertex_normal_sums`, so the sums are bit-identical)."""
+    for f in range(F.shape[0]):
+        for c in range(3):
+            v = F[f, c]
+            if vlo <= v and v < vhi:
+                w = W[f, c]
+                out[v, 0] += w * N[f, 0]
+                out[v, 1] += w * N[f, 1]
+                out[v, 2] += w * N[f, 2]
+
+
+@_jit
 def normalize_rows(X):
     """Divide every row of ``X`` (n, 3) by its length in place; return the zero rows' count."""
     bad = 0

@@ -67,21 +67,32 @@ def _mesh(V, F, need_topology: bool = False):
     return V, F, topo
 
 
+_THREADS: int | None = None  # DDG_NUM_THREADS, read once at the first parallel call
+
+
 def _threads() -> int:
-    """Worker threads for per-face kernels: ``DDG_NUM_THREADS`` or the number of cores."""
-    env = os.environ.get("DDG_NUM_THREADS")
-    if env:
-        workers = int(env) if env.strip().lstrip("+-").isdigit() else 0
-        if workers < 1:
-            raise ValueError(f"DDG_NUM_THREADS must be a positive integer, got {env!r}")
-        return workers
-    return max(1, min(os.cpu_count() or 1, 8))
+    """Worker threads for per-face kernels: ``DDG_NUM_THREADS`` or the number of cores.
+
+    The variable is read and checked once, at the first call, and the answer is kept for
+    the life of the process (set it before the first large computation).
+    """
+    global _THREADS
+    if _THREADS is None:
+        env = os.environ.get("DDG_NUM_THREADS")
+        if env:
+            workers = int(env) if env.strip().lstrip("+-").isdigit() else 0
+            if workers < 1:
+                raise ValueError(f"DDG_NUM_THREADS must be a positive integer, got {env!r}")
+        else:
+            workers = max(1, min(os.cpu_count() or 1, 8))
+        _THREADS = workers
+    return _THREADS
 
 
 _POOL: ThreadPoolExecutor | None = None
 
 
-def _run_blocks(kernel, m: int) -> None:
+def _run_blocks(kernel, m: int, n_blocks: int | None = None) -> None:
     """Call ``kernel(lo, hi)`` on contiguous blocks of the ``m`` faces, on several threads.
 
     The compiled kernels release the GIL, so on a large mesh the blocks run in parallel;
@@ -89,14 +100,17 @@ def _run_blocks(kernel, m: int) -> None:
     number of threads. The calling thread works too: it and ``workers - 1`` helpers take
     blocks (about four per thread) from one queue until none is left, so a helper that
     starts late, or a core busy with something else, only means fewer blocks for it, never
-    waiting for it. Meshes below ``_PARALLEL_MIN`` faces run in one call.
+    waiting for it. Meshes below ``_PARALLEL_MIN`` faces run in one call. ``n_blocks``
+    overrides the number of blocks (at most ``m``).
     """
     global _POOL
     workers = _threads()
     if workers == 1 or m < _PARALLEL_MIN:
         kernel(0, m)
         return
-    n_blocks = min(4 * workers, -(-m // (_PARALLEL_MIN // 4)))
+    if n_blocks is None:
+        n_blocks = min(4 * workers, -(-m // (_PARALLEL_MIN // 4)))
+    n_blocks = max(1, min(int(n_blocks), m))
     cuts = np.linspace(0, m, n_blocks + 1).astype(np.int64).tolist()
     queue = iter(range(n_blocks))
     lock = threading.Lock()
@@ -363,12 +377,41 @@ def vertex_normals(V, F, weighting: str = "angle") -> np.ndarray:
     if weighting not in _WEIGHTINGS:
         raise ValueError(f"weighting must be one of {_WEIGHTINGS}, got {weighting!r}")
     V, F, _ = _mesh(V, F)
-    out = np.zeros((V.shape[0], 3))
-    if _kernels.vertex_normal_sums(V, F, _WEIGHTINGS.index(weighting), out):
-        raise _zero_area_error(_face_quantities(V, F)["dbl"], "the vertex normal")
+    out = _vertex_normal_sums(V, F, _WEIGHTINGS.index(weighting))
     if _kernels.normalize_rows(out):
         bad = np.flatnonzero(~(np.abs(out).sum(axis=1) > 0))
         raise MeshError(f"the {weighting}-weighted vertex normal vanishes at vertices {_listing(bad)}")
+    return out
+
+
+def _vertex_normal_sums(V, F, mode: int) -> np.ndarray:
+    """``sum_{T ni v} alpha_T n_T`` at every vertex, shape (n, 3); raises on zero-area faces.
+
+    One fused compiled pass on one thread; on large meshes with several threads two
+    passes instead: the face terms in face blocks, then the sums in vertex blocks (each
+    thread reads every face and adds those of its own vertices). Both add the terms of a
+    vertex in face order, so the result does not depend on the number of threads.
+    """
+    n, m = V.shape[0], F.shape[0]
+    out = np.zeros((n, 3))
+    workers = _threads()
+    if workers == 1 or m < _PARALLEL_MIN:
+        bad = _kernels.vertex_normal_sums(V, F, mode, out)
+    else:
+        N = np.empty((m, 3))
+        W = np.empty((m, 3))
+        counts = []
+
+        def terms(lo, hi):
+            counts.append(_kernels.vertex_normal_terms(V, F, lo, hi, mode, N, W))
+
+        _run_blocks(terms, m)
+        bad = sum(counts)
+        if not bad:
+            _run_blocks(lambda lo, hi: _kernels.vertex_normal_gather(F, N, W, lo, hi, out),
+                        n, n_blocks=workers)
+    if bad:
+        raise _zero_area_error(_face_quantities(V, F)["dbl"], "the vertex normal")
     return out
 
 

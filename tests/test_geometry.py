@@ -274,12 +274,52 @@ def test_topology_argument_gives_the_same_results():
         ddg.face_areas(V[:-1], t)
 
 
+def _set_threads(monkeypatch, value):
+    """Set DDG_NUM_THREADS and forget the value ddg read at its first use."""
+    monkeypatch.setenv("DDG_NUM_THREADS", value)
+    monkeypatch.setattr(ddg.geometry, "_THREADS", None)
+
+
+def test_thread_count_is_read_once(monkeypatch):
+    _set_threads(monkeypatch, "3")
+    assert ddg.geometry._threads() == 3
+    monkeypatch.setenv("DDG_NUM_THREADS", "bad")  # not read again: no error, same count
+    assert ddg.geometry._threads() == 3
+    ddg.face_areas(*ddg.icosphere(1))
+
+
+@pytest.mark.parametrize("weighting", ["uniform", "area", "angle"])
+def test_vertex_normals_use_the_threads_and_match_serial(monkeypatch, weighting):
+    import threading
+
+    V, F = ddg.icosphere(4)  # 5120 faces, split over threads below
+    monkeypatch.setattr(ddg.geometry, "_PARALLEL_MIN", 1000)
+    _set_threads(monkeypatch, "1")
+    serial = ddg.vertex_normals(V, F, weighting)
+    _set_threads(monkeypatch, "3")
+    seen = set()
+    gather = ddg._kernels.vertex_normal_gather
+
+    def spy(*args):
+        seen.add(threading.current_thread().name)
+        return gather(*args)
+
+    monkeypatch.setattr(ddg._kernels, "vertex_normal_gather", spy)
+    threaded = ddg.vertex_normals(V, F, weighting)
+    assert np.array_equal(serial, threaded)
+    assert seen  # the threaded path ran
+    V0 = V.copy()
+    V0[F[7, 1]] = V0[F[7, 0]]  # a zero-area face is named on the threaded path too
+    with pytest.raises(ddg.MeshError, match="zero-area faces"):
+        ddg.vertex_normals(V0, F, weighting)
+
+
 def test_threaded_blocks_match_serial(monkeypatch):
     V, F = ddg.icosphere(5)  # 20480 faces: split over threads below
     monkeypatch.setattr(ddg.geometry, "_PARALLEL_MIN", 1000)
-    monkeypatch.setenv("DDG_NUM_THREADS", "1")
+    _set_threads(monkeypatch, "1")
     serial = _quantities(V, F)
-    monkeypatch.setenv("DDG_NUM_THREADS", "3")
+    _set_threads(monkeypatch, "3")
     threaded = _quantities(V, F)
     for key in serial:
         assert np.array_equal(serial[key], threaded[key]), key
@@ -289,7 +329,7 @@ def test_threaded_blocks_match_serial(monkeypatch):
 def test_compiled_kernels_match_the_numpy_formulas(monkeypatch, workers):
     """The compiled per-face loops against the formulas written with whole-array NumPy."""
     monkeypatch.setattr(ddg.geometry, "_PARALLEL_MIN", 100)
-    monkeypatch.setenv("DDG_NUM_THREADS", workers)
+    _set_threads(monkeypatch, workers)
     V, F = ddg.grid(12, 9, "jittered", seed=3)
     V = np.column_stack([V[:, 0], V[:, 1], 0.3 * np.sin(3 * V[:, 0]) * V[:, 1]])
     F = np.random.default_rng(4).permutation(F)
@@ -324,7 +364,7 @@ def test_blocks_cover_every_face_once_and_errors_reach_the_caller(monkeypatch, w
     import threading
 
     monkeypatch.setattr(ddg.geometry, "_PARALLEL_MIN", 64)
-    monkeypatch.setenv("DDG_NUM_THREADS", workers)
+    _set_threads(monkeypatch, workers)
     seen = np.zeros(1000, dtype=int)
     names = set()
     lock = threading.Lock()
@@ -349,7 +389,7 @@ def test_blocks_cover_every_face_once_and_errors_reach_the_caller(monkeypatch, w
     assert (seen == 2).all() and names == {threading.current_thread().name}
     monkeypatch.undo()
     monkeypatch.setattr(ddg.geometry, "_PARALLEL_MIN", 64)
-    monkeypatch.setenv("DDG_NUM_THREADS", workers)
+    _set_threads(monkeypatch, workers)
 
     def failing(lo, hi):
         if lo <= 500 < hi:
@@ -372,7 +412,7 @@ def test_kernels_compile_where_no_cache_location_is_writable(monkeypatch):
 
 @pytest.mark.parametrize("value", ["0", "-2", "two"])
 def test_bad_thread_count_is_named(monkeypatch, value):
-    monkeypatch.setenv("DDG_NUM_THREADS", value)
+    _set_threads(monkeypatch, value)
     with pytest.raises(ValueError, match="DDG_NUM_THREADS must be a positive integer"):
         ddg.face_areas(*ddg.icosphere(1))
 
