@@ -301,7 +301,8 @@ def inspect_mesh(V, F, *, area_rtol: float = 1e-14) -> MeshReport:
     F : (m, 3) array_like of int
         Triangles.
     area_rtol : float
-        A face counts as zero-area when ``2 A_f <= area_rtol * max_edge_length**2``.
+        A face counts as zero-area when ``2 A_f <= area_rtol * max_edge_length**2``; a
+        finite number ``>= 0``.
 
     Returns
     -------
@@ -323,6 +324,9 @@ def inspect_mesh(V, F, *, area_rtol: float = 1e-14) -> MeshReport:
     >>> report.is_manifold, report.is_closed, len(report.boundary_edges)
     (True, False, 4)
     """
+    if not (isinstance(area_rtol, (int, float, np.integer, np.floating))
+            and not isinstance(area_rtol, (bool, np.bool_)) and 0 <= area_rtol < np.inf):
+        raise ValueError(f"area_rtol must be a finite number >= 0, got {area_rtol!r}")
     V = np.asarray(V)
     if V.ndim != 2 or V.shape[1] != 3:
         raise MeshError(f"V must have shape (n, 3), got {V.shape}")

@@ -477,13 +477,35 @@ def mass_matrix(V, F, kind: str = "mixed"):
     return pat.assemble(w, d)
 
 
-def _lumped(V, F, mass):
+def _lumped(V, F, mass, n: int):
+    """The vertex areas of a lumped mass given by name, as a diagonal matrix or as its
+    diagonal ``(n,)``; any other matrix is refused (its diagonal is not a mass)."""
     if isinstance(mass, str):
         if mass == "full":
             raise ValueError("the pointwise operator needs a lumped (diagonal) mass matrix")
         return vertex_areas(V, F, mass)
-    m = np.asarray(mass.diagonal() if sp.issparse(mass) else mass, dtype=float)
+    if sp.issparse(mass) or (isinstance(mass, np.ndarray) and mass.ndim == 2):
+        if mass.shape != (n, n):
+            raise ValueError(f"mass must be a ({n}, {n}) diagonal matrix, got shape {mass.shape}")
+        off = sp.csr_matrix(mass) - sp.diags(mass.diagonal())
+        if off.count_nonzero():
+            raise ValueError("mass must be lumped (diagonal); a full mass matrix has no pointwise "
+                             "inverse here: pass mass='barycentric', 'voronoi' or 'mixed'")
+        return np.asarray(mass.diagonal(), dtype=float)
+    m = np.asarray(mass, dtype=float)
+    if m.shape != (n,):
+        raise ValueError(f"mass must be a name, an ({n},) array of vertex areas or a diagonal "
+                         f"matrix, got shape {m.shape}")
     return m
+
+
+def _count(name: str, value) -> int:
+    """``value`` as a non-negative integer count (``bool``, floats and strings refused)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"{name} must be an integer, got {value!r}")
+    if value < 0:
+        raise ValueError(f"{name} must be >= 0, got {value}")
+    return int(value)
 
 
 def laplace_beltrami(V, F, f, mass: str = "mixed"):
@@ -513,7 +535,7 @@ def laplace_beltrami(V, F, f, mass: str = "mixed"):
     L = cotan_laplacian(V, F)
     if f.shape[0] != L.shape[0]:
         raise ValueError(f"f has {f.shape[0]} rows, the mesh {L.shape[0]} vertices")
-    m = _lumped(V, F, mass)
+    m = _lumped(V, F, mass, L.shape[0])
     if not (m > 0).all():
         raise MeshError(f"non-positive {mass} vertex areas at vertices {_listing(np.flatnonzero(m <= 0))}")
     Lf = L @ f
@@ -575,10 +597,20 @@ def interpolate(F, f, faces, lam) -> np.ndarray:
     -------
     (k,) or (k, d) array
     """
-    F = as_faces(F)
     f = np.asarray(f, dtype=float)
+    if f.ndim not in (1, 2):
+        raise ValueError(f"f must have shape (n,) or (n, d), got {f.shape}")
+    F = as_faces(F, f.shape[0])
+    faces = np.asarray(faces)
+    if faces.size and not np.issubdtype(faces.dtype, np.integer):
+        raise ValueError(f"faces must hold integer face indices, got dtype {faces.dtype}")
+    faces = faces.astype(np.int64)
+    if faces.ndim != 1:
+        raise ValueError(f"faces must have shape (k,), got {faces.shape}")
+    if faces.size and (faces.min() < 0 or faces.max() >= len(F)):
+        bad = np.flatnonzero((faces < 0) | (faces >= len(F)))
+        raise ValueError(f"face indices out of range [0, {len(F)}) at positions {_listing(bad)}")
     lam = np.asarray(lam, dtype=float)
-    faces = np.asarray(faces, dtype=np.int64)
     if lam.shape != (len(faces), 3):
         raise ValueError(f"lam must have shape ({len(faces)}, 3), got {lam.shape}")
     vals = f[F[faces]]  # (k, 3[, d])
@@ -767,8 +799,10 @@ def solve_poisson(V, F, b, *, dirichlet=None, mass: str = "mixed", solver: str =
     V, F, topo = _mesh(V, F, need_topology=True)
     b = np.asarray(b, dtype=float)
     n = len(V)
-    if b.shape[0] != n:
-        raise ValueError(f"b has {b.shape[0]} rows, the mesh {n} vertices")
+    if b.ndim not in (1, 2) or b.shape[0] != n:
+        raise ValueError(f"b must have shape ({n},) or ({n}, k) (one value per vertex), got {b.shape}")
+    if not np.isfinite(b).all():
+        raise ValueError("b must be finite")
     L = cotan_laplacian(V, topo)
     M = mass_matrix(V, topo, mass)
     rhs = M @ b
@@ -795,14 +829,26 @@ def solve_poisson(V, F, b, *, dirichlet=None, mass: str = "mixed", solver: str =
         area = np.asarray(M.sum(axis=1)).ravel()  # integral of every hat function
         mean = (area @ u) / area.sum()
         return u - mean
-    idx, vals = dirichlet
-    idx = np.asarray(idx, dtype=np.int64).reshape(-1)
+    try:
+        idx, vals = dirichlet
+    except (TypeError, ValueError):
+        raise ValueError("dirichlet must be a pair (indices, values)") from None
+    idx = np.asarray(idx)
+    if idx.size and not np.issubdtype(idx.dtype, np.integer):
+        raise ValueError(f"dirichlet indices must be integers, got dtype {idx.dtype}")
+    idx = idx.astype(np.int64).reshape(-1)
     if idx.size == 0:
         raise ValueError("dirichlet has no vertices")
     if idx.min() < 0 or idx.max() >= n or len(np.unique(idx)) != idx.size:
-        raise ValueError("dirichlet indices must be distinct vertex indices")
+        raise ValueError(f"dirichlet indices must be distinct vertex indices in [0, {n})")
     vals = np.asarray(vals, dtype=float)
-    vals = np.broadcast_to(vals, (idx.size,) + b.shape[1:])
+    want = (idx.size,) + b.shape[1:]
+    if vals.shape not in ((), want):
+        raise ValueError(f"dirichlet values must be a number or have shape {want} (one per "
+                         f"index), got shape {vals.shape}")
+    if not np.isfinite(vals).all():
+        raise ValueError("dirichlet values must be finite")
+    vals = np.broadcast_to(vals, want)
     comp_fixed = np.unique(topo.components[idx])
     if comp_fixed.size != topo.n_components:
         raise ValueError("singular Poisson system: a connected component has no Dirichlet vertex")
@@ -850,8 +896,11 @@ class ImplicitDiffusion:
 
     def step(self, u, steps: int = 1):
         """Advance ``steps`` time steps from ``u`` (shape (n,) or (n, k))."""
+        steps = _count("steps", steps)
         u = np.asarray(u, dtype=float)
-        for _ in range(int(steps)):
+        if u.ndim not in (1, 2) or u.shape[0] != self.M.shape[0]:
+            raise ValueError(f"u must have shape ({self.M.shape[0]},) or ({self.M.shape[0]}, k), got {u.shape}")
+        for _ in range(steps):
             u = self._factor.solve(self.M @ u, x0=u)
         return u
 
@@ -868,12 +917,13 @@ def implicit_curvature_flow(V, F, t: float, steps: int = 1, *, mass: str = "bary
     -------
     X : (n, 3) float array, the positions after ``steps`` steps.
     """
+    steps = _count("steps", steps)
     V, F, topo = _mesh(V, F, need_topology=True)
     t = float(t)
     if not (t > 0 and np.isfinite(t)):
         raise ValueError(f"time step must be positive and finite, got {t}")
     X = V.copy()
-    for _ in range(int(steps)):
+    for _ in range(steps):
         L = cotan_laplacian(X, topo)
         M = mass_matrix(X, topo, mass).tocsr()
         X = _Factor(M - t * L, solver).solve(M @ X)
