@@ -5,12 +5,15 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
+import sympy
 
 import ddg
 from exercise_suite import exercise_suite
 from ddg.exercises import check
 
 CHAPTER = "Functions on meshes and their gradients"
+_A, _XI1, _XI2 = sympy.symbols("A xi_1 xi_2")
+_REF_HATS = [1 - _XI1 - _XI2, _XI1, _XI2]
 
 
 # --------------------------------------------------------------------------------------
@@ -69,6 +72,18 @@ REFERENCES = {
     "gradient-operator": [gradient_operator_ref, ddg.gradient_operator],
     "dirichlet-energy": [dirichlet_ref, ddg.dirichlet_energy,
                          lambda V, F, f: -0.5 * f @ (ddg.cotan_laplacian(V, F) @ f)],
+    "local-mass-matrix": [
+        lambda A: A / 12 * (np.eye(3) + np.ones((3, 3))),
+        _A / 12 * (sympy.eye(3) + sympy.ones(3, 3)),
+        # derived symbolically over the reference triangle, as the solution does
+        sympy.Matrix(3, 3, lambda a, b: 2 * _A * sympy.integrate(
+            sympy.integrate(_REF_HATS[a] * _REF_HATS[b], (_XI2, 0, 1 - _XI1)), (_XI1, 0, 1))),
+    ],
+    "reference-gradient": [
+        lambda DX, g: DX @ np.linalg.solve(DX.T @ DX, g),
+        lambda DX, g: np.linalg.lstsq(DX.T, g, rcond=None)[0],   # minimum-norm solution
+        lambda DX, g: np.linalg.pinv(DX).T @ g,
+    ],
 }
 
 
@@ -210,7 +225,54 @@ WRONG = {
                           _not_implemented],
     "dirichlet-energy": [_E_no_half, _E_not_squared, _E_uniform, _E_vertex_gradients,
                          _E_unit_area, _not_implemented],
+    "local-mass-matrix": {
+        "product of the means": lambda A: A / 9 * np.ones((3, 3)),
+        "lumped": _A / 3 * sympy.eye(3),
+        "no Jacobian": (sympy.eye(3) + sympy.ones(3, 3)) / 24,
+        "Jacobian A instead of 2A": lambda A: A / 24 * (np.eye(3) + np.ones((3, 3))),
+        "no delta": lambda A: A / 12 * np.ones((3, 3)),
+        "A squared": _A**2 / 12 * (sympy.eye(3) + sympy.ones(3, 3)),
+        "unknown symbol": sympy.Symbol("a_T") / 12 * (sympy.eye(3) + sympy.ones(3, 3)),
+        "2 x 2": lambda A: A / 12 * np.eye(2),
+        "stub": _not_implemented,
+    },
+    "reference-gradient": {
+        "DX g": lambda DX, g: DX @ g,
+        "DX G g": lambda DX, g: DX @ (DX.T @ DX) @ g,
+        "coordinates only": lambda DX, g: np.linalg.solve(DX.T @ DX, g),
+        "extra area factor": lambda DX, g: DX @ np.linalg.solve(DX.T @ DX, g)
+        * np.sqrt(np.linalg.det(DX.T @ DX)),
+        "normal part": lambda DX, g: DX @ np.linalg.solve(DX.T @ DX, g)
+        + 1e-3 * np.cross(DX[:, 0], DX[:, 1]),
+        "stub": _not_implemented,
+    },
 }
+
+
+def test_derivation_hints_name_the_wrong_step():
+    def messages(name, answer):
+        return " ".join(msg for _, ok, msg in check(name, answer, verbose=False).results
+                        if not ok)
+    W = WRONG["local-mass-matrix"]
+    assert "product of the means" in messages("local-mass-matrix", W["product of the means"])
+    assert "lumped" in messages("local-mass-matrix", W["lumped"])
+    assert "Jacobian is missing" in messages("local-mass-matrix", W["no Jacobian"])
+    assert "Jacobian is 2A, not A" in messages("local-mass-matrix", W["Jacobian A instead of 2A"])
+    assert "diagonal is too small" in messages("local-mass-matrix", W["no delta"])
+    assert "scale like A" in messages("local-mass-matrix", W["A squared"])
+    assert "a_T" in messages("local-mass-matrix", W["unknown symbol"])
+    W = WRONG["reference-gradient"]
+    assert "missing G⁻¹" in messages("reference-gradient", W["DX g"])
+    assert "G instead of G⁻¹" in messages("reference-gradient", W["DX G g"])
+    assert "multiply by DX" in messages("reference-gradient", W["coordinates only"])
+    assert "√det G" in messages("reference-gradient", W["extra area factor"])
+    assert "normal component" in messages("reference-gradient", W["normal part"])
+
+
+def test_untouched_stubs_are_not_attempted():
+    for name in ("local-mass-matrix", "reference-gradient"):
+        report = check(name, _not_implemented, verbose=False)
+        assert report.status == "not attempted" and not report.passed
 
 
 def test_messages_name_the_defect():

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import numpy as np
+import sympy
 
 import ddg
 from exercise_suite import exercise_suite
 from ddg.exercises import check
 
 CHAPTER = "Normals and local averaging"
+_L_ij, _L_ik, _T_j, _T_k = sympy.symbols("l_ij l_ik theta_j theta_k")
 
 
 # --------------------------------------------------------------------------------------
@@ -90,6 +92,16 @@ REFERENCES = {
     "mixed-areas": [mixed_areas_ref, lambda V, F: ddg.vertex_areas(V, F, "mixed")],
     "signed-dihedral": [signed_dihedral_ref,
                         lambda V, F: ddg.dihedral_angles(V, F, signed=True)],
+    "voronoi-corner-area": [
+        lambda l_ij, l_ik, t_j, t_k: (l_ik**2 / np.tan(t_j) + l_ij**2 / np.tan(t_k)) / 8,
+        (_L_ik**2 * sympy.cot(_T_j) + _L_ij**2 * sympy.cot(_T_k)) / 8,
+        # the same through cos/sin, as a reader may write it
+        (_L_ik**2 * sympy.cos(_T_j) / sympy.sin(_T_j)
+         + _L_ij**2 * sympy.cos(_T_k) / sympy.sin(_T_k)) / 8,
+    ],
+    "cot-identity": [lambda a, b: a @ b / np.linalg.norm(np.cross(a, b)),
+                     lambda a, b: (a @ b / (np.linalg.norm(a) * np.linalg.norm(b)))
+                     / (np.linalg.norm(np.cross(a, b)) / (np.linalg.norm(a) * np.linalg.norm(b)))],
 }
 
 
@@ -195,6 +207,10 @@ def _not_implemented(V, F):
     raise NotImplementedError
 
 
+def _not_attempted(*args):
+    raise NotImplementedError  # the stub of the book
+
+
 WRONG = {
     "face-normals": [lambda V, F: face_normals_ref(V, F[:, [0, 2, 1]]),  # clockwise
                      _not_normalised,
@@ -211,7 +227,53 @@ WRONG = {
                     barycentric_areas_ref, _not_implemented],
     "signed-dihedral": [_dihedral_unsigned, _dihedral_flipped, _dihedral_interior_angle,
                         _not_implemented],
+    "voronoi-corner-area": {
+        "swapped angles": (_L_ij**2 * sympy.cot(_T_j) + _L_ik**2 * sympy.cot(_T_k)) / 8,
+        "1/4 instead of 1/8": lambda l_ij, l_ik, t_j, t_k: (l_ik**2 / np.tan(t_j)
+                                                            + l_ij**2 / np.tan(t_k)) / 4,
+        "lengths not squared": (_L_ik * sympy.cot(_T_j) + _L_ij * sympy.cot(_T_k)) / 8,
+        "tan for cot": (_L_ik**2 * sympy.tan(_T_j) + _L_ij**2 * sympy.tan(_T_k)) / 8,
+        "clamped at zero": lambda l_ij, l_ik, t_j, t_k: max(
+            0.0, (l_ik**2 / np.tan(t_j) + l_ij**2 / np.tan(t_k)) / 8),
+        "unknown symbol": (_L_ik**2 * sympy.cot(sympy.Symbol("gamma_j"))
+                           + _L_ij**2 * sympy.cot(_T_k)) / 8,
+        "stub": _not_attempted,
+    },
+    "cot-identity": {
+        "cos": lambda a, b: a @ b / (np.linalg.norm(a) * np.linalg.norm(b)),
+        "tan": lambda a, b: np.linalg.norm(np.cross(a, b)) / np.float64(a @ b + 1e-300),
+        "squared cross product": lambda a, b: a @ b / np.linalg.norm(np.cross(a, b)) ** 2,
+        "absolute value": lambda a, b: abs(a @ b) / np.linalg.norm(np.cross(a, b)),
+        "through arccos": lambda a, b: 1 / np.tan(np.arccos(
+            a @ b / (np.linalg.norm(a) * np.linalg.norm(b)))),
+        "stub": _not_attempted,
+    },
 }
+
+
+def test_derivation_hints_name_the_wrong_step():
+    def messages(name, answer):
+        return " ".join(msg for _, ok, msg in check(name, answer, verbose=False).results
+                        if not ok)
+    W = WRONG["voronoi-corner-area"]
+    assert "angles are swapped" in messages("voronoi-corner-area", W["swapped angles"])
+    assert "factor ½ is missing" in messages("voronoi-corner-area", W["1/4 instead of 1/8"])
+    assert "must be squared" in messages("voronoi-corner-area", W["lengths not squared"])
+    assert "tan instead of cot" in messages("voronoi-corner-area", W["tan for cot"])
+    assert "signed" in messages("voronoi-corner-area", W["clamped at zero"])
+    assert "gamma_j" in messages("voronoi-corner-area", W["unknown symbol"])
+    W = WRONG["cot-identity"]
+    assert "this is cos θ" in messages("cot-identity", W["cos"])
+    assert "tan θ" in messages("cot-identity", W["tan"])
+    assert "squared" in messages("cot-identity", W["squared cross product"])
+    assert "sign got lost" in messages("cot-identity", W["absolute value"])
+    assert "arccos" in messages("cot-identity", W["through arccos"])
+
+
+def test_untouched_stubs_are_not_attempted():
+    for name in ("voronoi-corner-area", "cot-identity"):
+        report = check(name, _not_attempted, verbose=False)
+        assert report.status == "not attempted" and not report.passed
 
 
 def test_unclipped_arccos_is_caught_or_accurate():

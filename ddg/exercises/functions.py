@@ -14,7 +14,17 @@ name                         the reader implements
                              ``d * m + f`` holds component ``d`` on face ``f``)
 ``dirichlet-energy``         ``fn(V, F, f) -> float``: :math:`\\tfrac12\\int_M |\\nabla f|^2\\,dA`
                              of the piecewise-linear function with vertex values ``f``
+``local-mass-matrix``        derivation: ``fn(A) -> (3, 3)`` (or a sympy ``Matrix`` in the
+                             symbol ``A``), the entries :math:`\\int_T B_a B_b\\,dA` on a
+                             triangle of area ``A``
+``reference-gradient``       derivation: ``fn(DX, g) -> (3,)``, the surface gradient
+                             :math:`DX\\,G^{-1} g` of a function whose pull-back to the reference
+                             triangle has gradient ``g``, for the ``(3, 2)`` differential ``DX``
 ===========================  ====================================================================
+
+The derivation exercises compare the reader's formula with the truth on random inputs (fixed
+seeds) and recognise the typical wrong answers (a forgotten Jacobian, the lumped matrix, a
+missing :math:`G^{-1}`, ...), naming the step of the derivation that went wrong.
 
 Every check compares with a value worked out by hand, an identity, or the reference
 implementation in :mod:`ddg.operators` on generated meshes with fixed seeds, and raises
@@ -398,6 +408,213 @@ def _(fn):
     for s in (1e-3, 1e3):
         _energy_close(_E_call(fn, s * V, F, u), want, 1e-10,
                       f"energy on the mesh scaled by {s:g}")
+
+
+# --------------------------------------------------------------------------------------
+# derivation exercises: the reader's answer is a formula (function or sympy expression)
+# --------------------------------------------------------------------------------------
+
+def _recognise(got, want, wrongs, what, tol=1e-10):
+    """Raise ``AssertionError`` unless ``got == want`` (relative to the largest entry of
+    ``want``); when ``got`` matches one of the ``(values, message)`` wrongs, say which."""
+    got, want = np.asarray(got, dtype=float), np.asarray(want, dtype=float)
+    scale = max(float(np.abs(want).max()), 1e-300)
+    if np.abs(got - want).max() <= tol * scale:
+        return
+    for values, message in wrongs:
+        values = np.asarray(values, dtype=float)
+        if (values.shape == got.shape and np.isfinite(values).all()
+                and np.abs(got - values).max() <= 1e-9 * max(float(np.abs(values).max()), 1e-300)):
+            raise AssertionError(f"{what}: {message}")
+    if got.ndim == 0:
+        raise AssertionError(f"{what}: you give {float(got):.10g}, expected {float(want):.10g} "
+                             f"(relative error {abs(float(got - want)) / scale:.1e}).")
+    _close(got, want, tol, what, relative=True)
+
+
+# --------------------------------------------------------------------------------------
+# local-mass-matrix
+# --------------------------------------------------------------------------------------
+
+ex = exercise("local-mass-matrix", "derive the local mass matrix ∫_T B_a B_b dA = A(1 + δ_ab)/12",
+              CHAPTER)
+
+
+def _mass_fn(answer):
+    """The reader's answer as a function of the area A returning a (3, 3) array."""
+    if callable(answer) and not hasattr(answer, "free_symbols"):
+        fn = answer
+    else:
+        import sympy
+
+        unknown = sorted(str(x) for x in answer.free_symbols if str(x) != "A")
+        if unknown:
+            raise AssertionError(f"the expression uses the symbols {unknown}; only A is allowed.")
+        fn = sympy.lambdify([sympy.Symbol("A")], answer, modules="numpy")
+
+    def call(A):
+        M = np.asarray(fn(float(A)), dtype=float)
+        if M.shape != (3, 3):
+            raise AssertionError(f"expected a (3, 3) matrix, got shape {M.shape}.")
+        if not np.isfinite(M).all():
+            raise AssertionError(f"the matrix for A = {A:g} has NaN or infinite entries.")
+        return M
+    return call
+
+
+def _mass_wrongs(A):
+    I, J = np.eye(3), np.ones((3, 3))
+    return [
+        (A / 9 * J, "A/9 everywhere is (∫B_a)(∫B_b)/A: the mean of a product is not the product "
+                    "of the means. B_a B_b is quadratic; integrate ξ₁ξ₂ (1/24) and ξ₁² (1/12) "
+                    "over the reference triangle."),
+        (A / 3 * I, "this is the lumped (barycentric) mass matrix, the row sums of the "
+                    "consistent one; the off-diagonal integrals ∫B_a B_b are not zero."),
+        ((I + J) / 24, "the Jacobian is missing: dA = √det G_f dξ = 2A dξ, so multiply the "
+                       "integrals over the reference triangle by 2A."),
+        (A * (I + J) / 24, "the Jacobian is 2A, not A: the reference triangle has area ½, and "
+                           "∫_T dA = A needs dA = 2A dξ."),
+        (A / 12 * J, "the diagonal is too small: ∫B_a² = 2A/12 = A/6 (∫_ω ξ₁² dξ = 1/12 is "
+                     "twice ∫_ω ξ₁ξ₂ dξ = 1/24)."),
+        (A / 6 * I, "the off-diagonal integrals ∫B_a B_b = A/12 are missing."),
+        (A / 6 * (I + J), "twice too large: ∫_ω ξ₁ξ₂ dξ = 1/24, times the Jacobian 2A gives A/12."),
+        (A**2 / 12 * (I + J), "the matrix must scale like A (an integral over T), not like A²."),
+    ]
+
+
+@ex.add("triangles of areas 2.7, 0.5, 1 and 1e-6: M_T = A(1 + δ_ab)/12",
+        hint="pull back to the reference triangle: B_a ∘ X_f ∈ {1 − ξ₁ − ξ₂, ξ₁, ξ₂} and "
+             "dA = 2A dξ; ∫_ω ξ₁² dξ = 1/12, ∫_ω ξ₁ξ₂ dξ = 1/24.")
+def _(answer):
+    fn = _mass_fn(answer)
+    for A in (2.7, 0.5, 1.0, 1e-6):
+        want = A / 12 * (np.eye(3) + np.ones((3, 3)))
+        _recognise(fn(A), want, _mass_wrongs(A), f"the matrix for A = {A:g}")
+
+
+@ex.add("row sums are A/3 and all entries sum to A (since Σ_b B_b = 1)",
+        hint="Σ_b ∫B_a B_b dA = ∫B_a dA = A/3 (a pyramid of height 1 over T).")
+def _(answer):
+    fn = _mass_fn(answer)
+    for A in (0.3, 4.0):
+        M = fn(A)
+        _recognise(M.sum(axis=1), np.full(3, A / 3),
+                   [(np.full(3, A / 4), "the rows sum to A/4: the diagonal must be twice the "
+                                        "off-diagonal entries (A/6 and A/12)."),
+                    (np.full(3, 2 * A / 3), "the rows sum to 2A/3: a factor 2 too much.")],
+                   f"row sums for A = {A:g}")
+        _recognise(M.sum(), A, [], f"sum of all entries for A = {A:g}")
+
+
+@ex.add("assembled over a curved mesh, uᵀMv equals ∫_M u v dA of two PL functions "
+        "(edge-midpoint quadrature, exact for quadratics)",
+        hint="the matrix of one triangle is all you need: M = Σ_T (its 3 × 3 block at the "
+             "corners of T), with the area of each face.")
+def _(answer):
+    fn = _mass_fn(answer)
+    V, F = _noisy_sphere(30)
+    A = face_areas(V, F)
+    rng = np.random.default_rng(31)
+    u, v = rng.standard_normal(len(V)), rng.standard_normal(len(V))
+    uc, vc = u[F], v[F]
+    got = sum(uc[f] @ fn(A[f]) @ vc[f] for f in range(len(F)))
+    mid_u = 0.5 * (uc + uc[:, [1, 2, 0]])
+    mid_v = 0.5 * (vc + vc[:, [1, 2, 0]])
+    want = float(np.sum(A / 3 * np.einsum("fc,fc->f", mid_u, mid_v)))
+    _recognise(got, want, [], "uᵀ M v", tol=1e-10)
+
+
+# --------------------------------------------------------------------------------------
+# reference-gradient
+# --------------------------------------------------------------------------------------
+
+ex = exercise("reference-gradient", "derive the gradient through reference coordinates, "
+              "DX G⁻¹ ∇(f ∘ X)", CHAPTER)
+
+
+def _rg_values(fn, DXs, gs):
+    out = []
+    for D, g in zip(DXs, gs):
+        v = np.asarray(call_on_copies(fn, D, g), dtype=float)
+        if v.shape != (3,):
+            raise AssertionError(f"return the gradient as a vector in space, shape (3,); got "
+                                 f"shape {v.shape}" + (" — G⁻¹ g are its coordinates in the "
+                                                       "basis DX; multiply by DX." if v.shape
+                                                       == (2,) else "."))
+        out.append(v)
+    out = np.array(out)
+    if not np.isfinite(out).all():
+        raise AssertionError("the result has NaN or infinite entries.")
+    return out
+
+
+def _rg_truth_and_wrongs(DXs, gs):
+    G = np.einsum("kia,kib->kab", DXs, DXs)
+    Ginv = np.linalg.inv(G)
+    sq = np.sqrt(np.linalg.det(G))[:, None]
+    want = np.einsum("kia,kab,kb->ki", DXs, Ginv, gs)
+    return want, [
+        (np.einsum("kia,ka->ki", DXs, gs),
+         "DX g is missing G⁻¹: the chain rule says DXᵀ ∇f = g, and DXᵀ (DX g) = G g ≠ g "
+         "unless the edges are orthonormal. Solve G c = g for the coordinates c first."),
+        (np.einsum("kia,kab,kb->ki", DXs, G, gs),
+         "G instead of G⁻¹: the metric converts the reference gradient to coordinates by its "
+         "inverse (DXᵀ DX c = g)."),
+        (want * sq, "an extra factor √det G = 2A: the gradient has no area factor."),
+        (want / sq, "an extra factor 1/√det G = 1/(2A): that belongs to (x_k − x_j)^⊥/2A, "
+                    "not to DX G⁻¹ g."),
+        (-want, "wrong sign."),
+    ]
+
+
+def _random_jacobians(seed, k):
+    rng = np.random.default_rng(seed)
+    D = rng.standard_normal((k, 3, 2))
+    return D, rng.standard_normal((k, 2))
+
+
+@ex.add("40 random differentials DX (3 × 2) and reference gradients g: DX (DXᵀDX)⁻¹ g",
+        hint="write the gradient as ∇f = DX c (it is tangent), and the chain rule "
+             "∇(f ∘ X) = DXᵀ ∇f gives DXᵀDX c = g.")
+def _(fn):
+    D, g = _random_jacobians(40, 40)
+    want, wrongs = _rg_truth_and_wrongs(D, g)
+    _recognise(_rg_values(fn, D, g), want, wrongs, "gradient for random DX, g")
+
+
+@ex.add("the chain rule holds, DXᵀ ∇f = g, and ∇f is tangent (orthogonal to both columns' "
+        "cross product) — also for long thin triangles",
+        hint="tangent means ∇f is a combination of the two columns of DX.")
+def _(fn):
+    D, g = _random_jacobians(41, 20)
+    D[10:, :, 1] = D[10:, :, 0] + 1e-3 * D[10:, :, 1]                    # nearly degenerate
+    got = _rg_values(fn, D, g)
+    want, wrongs = _rg_truth_and_wrongs(D, g)
+    chain = np.einsum("kia,ki->ka", D, got)
+    n = np.cross(D[:, :, 0], D[:, :, 1])
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    normal = np.einsum("ki,ki->k", got, n) / np.linalg.norm(got, axis=1)
+    if not np.abs(normal).max() <= 1e-9:
+        raise AssertionError(f"the result has a normal component (relative {np.abs(normal).max():.1e}); "
+                             "the gradient must lie in the span of the columns of DX.")
+    _recognise(chain, g, [(np.einsum("kab,kb->ka", np.einsum("kia,kib->kab", D, D), g),
+                           "DXᵀ of your result is G g: G⁻¹ is missing.")],
+               "DXᵀ ∇f", tol=1e-7)
+
+
+@ex.add("hat functions: with g ∈ {(−1, −1), (1, 0), (0, 1)} and DX = [x_j − x_i | x_k − x_i] "
+        "of 30 random triangles in space, the result is (x_k − x_j)^⊥/2A and cyclically",
+        hint="B_i ∘ X = 1 − ξ₁ − ξ₂, B_j ∘ X = ξ₁, B_k ∘ X = ξ₂.")
+def _(fn):
+    V = np.random.default_rng(42).standard_normal((90, 3))
+    F = np.arange(90).reshape(30, 3)
+    X = V[F]
+    D = np.stack([X[:, 1] - X[:, 0], X[:, 2] - X[:, 0]], axis=2)
+    want = hat_function_gradients(V, F)
+    for c, gc in enumerate(([-1.0, -1.0], [1.0, 0.0], [0.0, 1.0])):
+        g = np.broadcast_to(gc, (30, 2)).copy()
+        _, wrongs = _rg_truth_and_wrongs(D, g)
+        _recognise(_rg_values(fn, D, g), want[:, c], wrongs, f"hat gradient of corner {c}")
 
 
 def _height_field(seed=0, n=8, amplitude=0.3):

@@ -1,4 +1,4 @@
-"""Exercises of the chapter "Normals and local averaging".
+r"""Exercises of the chapter "Normals and local averaging".
 
 =======================  =====================================================================
 name                     the reader implements
@@ -9,7 +9,16 @@ name                     the reader implements
 ``mixed-areas``          ``fn(V, F) -> (n,)`` mixed (Meyer et al.) vertex areas
 ``signed-dihedral``      ``fn(V, F) -> (n_e,)`` signed dihedral angles, in the order of
                          ``Topology(F).edges``, 0 on boundary edges
+``voronoi-corner-area``  derivation: the signed area of the Voronoi piece of corner
+                         :math:`x_i`, a function ``fn(l_ij, l_ik, theta_j, theta_k)`` or a
+                         sympy expression in the symbols ``l_ij, l_ik, theta_j, theta_k``
+``cot-identity``         derivation: ``fn(a, b)``, the cotangent of the angle between two
+                         3-vectors, :math:`a \cdot b / \lVert a \times b\rVert`
 =======================  =====================================================================
+
+The derivation exercises compare the reader's formula with the truth on random inputs
+(fixed seeds) and recognise the typical wrong answers (a missing ½, swapped angles, cos
+instead of cot, ...), naming the step of the derivation that went wrong.
 
 Every check compares with a value worked out by hand or with the reference implementation
 in :mod:`ddg.geometry` on generated meshes with fixed seeds, and raises ``AssertionError``
@@ -29,6 +38,7 @@ from ..geometry import (
     vertex_areas,
     vertex_normals,
 )
+from ..cells import corner_cell_pieces, polygon_area
 from ..mesh import Topology
 from ..shapes import (
     Sphere,
@@ -357,6 +367,252 @@ def _(fn):
     for V, F in (genus_surface(2, 2), _height_field(4)):
         _close(_edges_call(fn, V, F)[:, None], dihedral_angles(V, F, signed=True)[:, None],
                1e-10, "signed dihedral angle")
+
+
+# --------------------------------------------------------------------------------------
+# derivation exercises: the reader's answer is a formula (function or sympy expression)
+# --------------------------------------------------------------------------------------
+
+def _formula(answer, names):
+    """The reader's answer as a function of the named arguments.
+
+    A sympy expression is turned into a NumPy function of the symbols called ``names``
+    (other free symbols are an error that names them); a function is used as it is.
+    """
+    if callable(answer) and not hasattr(answer, "free_symbols"):
+        return answer
+    import sympy
+
+    unknown = sorted(str(x) for x in answer.free_symbols if str(x) not in names)
+    if unknown:
+        raise AssertionError(f"the expression uses the symbols {unknown}; only {list(names)} "
+                             "are allowed.")
+    return sympy.lambdify([sympy.Symbol(n) for n in names], answer, modules="numpy")
+
+
+def _values(fn, *columns):
+    """``fn`` applied row by row to the columns (scalars in, one float out per row)."""
+    out = np.array([float(np.asarray(fn(*row), dtype=float)) for row in zip(*columns)])
+    if not np.isfinite(out).all():
+        raise AssertionError("the formula gives NaN or infinite values for some inputs.")
+    return out
+
+
+def _diagnose(got, want, wrongs, what, rtol=1e-9):
+    """Raise ``AssertionError`` unless ``got == want``; name a recognised wrong answer."""
+    scale = np.maximum(np.abs(want), 1e-300)
+    if np.all(np.abs(got - want) <= rtol * np.maximum(scale, np.abs(want).max() * 1e-6)):
+        return
+    for values, message in wrongs:
+        values = np.asarray(values, dtype=float)
+        if (values.shape == got.shape and np.isfinite(values).all()
+                and np.allclose(got, values, rtol=1e-9, atol=1e-12 * np.abs(values).max())):
+            raise AssertionError(f"{what}: {message}")
+    r = int(np.argmax(np.abs(got - want) / scale))
+    raise AssertionError(f"{what}: for input #{r} you give {got[r]:.6g}, expected {want[r]:.6g}.")
+
+
+def _random_triangles(seed, k, obtuse=None):
+    """``k`` random planar triangles (x_i, x_j, x_k), shape (k, 3, 3), counter-clockwise.
+
+    ``obtuse=None``: any; ``"acute"``: all angles below 90°; ``"j"``/``"k"``/``"i"``: obtuse
+    at that corner.
+    """
+    rng = np.random.default_rng(seed)
+    out = []
+    while len(out) < k:
+        P = np.column_stack([rng.uniform(-1, 1, (3, 2)), np.zeros(3)])
+        if np.cross(P[1] - P[0], P[2] - P[0])[2] < 0:
+            P = P[[0, 2, 1]]
+        th = _angles(P)
+        if th.min() < np.radians(8):                     # keep the inputs well conditioned
+            continue
+        want = {"acute": th.max() < np.radians(85), "i": th[0] > np.radians(95),
+                "j": th[1] > np.radians(95), "k": th[2] > np.radians(95), None: True}[obtuse]
+        if want:
+            out.append(P)
+    return np.array(out)
+
+
+def _angles(P):
+    a, b = np.roll(P, -1, axis=0) - P, np.roll(P, -2, axis=0) - P
+    return np.arctan2(np.linalg.norm(np.cross(a, b), axis=1), np.einsum("ci,ci->c", a, b))
+
+
+def _voronoi_inputs(T):
+    """``(l_ij, l_ik, theta_j, theta_k)`` for triangles ``T`` of shape (k, 3, 3)."""
+    th = np.array([_angles(P) for P in T])
+    return (np.linalg.norm(T[:, 1] - T[:, 0], axis=1), np.linalg.norm(T[:, 2] - T[:, 0], axis=1),
+            th[:, 1], th[:, 2])
+
+
+def _voronoi_truth_and_wrongs(l_ij, l_ik, t_j, t_k):
+    cot_j, cot_k = 1 / np.tan(t_j), 1 / np.tan(t_k)
+    want = (l_ik**2 * cot_j + l_ij**2 * cot_k) / 8
+    wrongs = [
+        ((l_ij**2 * cot_j + l_ik**2 * cot_k) / 8,
+         "the angles are swapped. The right triangle (x_i, m_ij, c) over the edge x_i x_j has "
+         "the angle θ_k (opposite that edge) at the circumcentre c, so |x_i − x_j|² goes with "
+         "cot θ_k, and |x_i − x_k|² with cot θ_j."),
+        (2 * want, "your value is twice the area: a factor ½ is missing. Each of the two right "
+                   "triangles has legs ½|x_i − x_j| and ½|x_i − x_j| cot θ_k, so its area is "
+                   "½ · ½ℓ · ½ℓ cot θ = ⅛ ℓ² cot θ."),
+        (4 * want, "your value is four times the area: both legs of the right triangle are "
+                   "halves (the edge midpoint m_ij halves the edge, and the height is ½ℓ cot θ)."),
+        (want / 2, "your value is half the area: the piece consists of two right triangles "
+                   "with areas ⅛ℓ² cot θ each, not ⅟₁₆."),
+        ((l_ik * cot_j + l_ij * cot_k) / 8,
+         "the edge lengths must be squared: both legs of the right triangle grow with the edge."),
+        ((l_ik**2 * np.tan(t_j) + l_ij**2 * np.tan(t_k)) / 8,
+         "tan instead of cot: the leg from m_ij to the circumcentre is ½ℓ cot θ_k (the angle "
+         "at c is θ_k, and the leg along the edge is the opposite side)."),
+        ((l_ik**2 * np.cos(t_j) + l_ij**2 * np.cos(t_k)) / 8,
+         "cos instead of cot: the leg from m_ij to c is ½ℓ · cos θ / sin θ."),
+        (np.maximum(want, 0), "the area of the piece is *signed*: when the triangle is obtuse "
+                              "at x_j or x_k the circumcentre lies outside and the piece's area "
+                              "is negative; do not clamp it."),
+        (np.abs(want), "the area of the piece is *signed*: do not take absolute values."),
+    ]
+    return want, wrongs
+
+
+ex = exercise("voronoi-corner-area", "derive the area of the Voronoi piece of a triangle corner",
+              CHAPTER)
+_VOR_NAMES = ("l_ij", "l_ik", "theta_j", "theta_k")
+
+
+def _voronoi_check(fn, T, what):
+    fn = _formula(fn, _VOR_NAMES)
+    cols = _voronoi_inputs(T)
+    got = _values(fn, *cols)
+    want, wrongs = _voronoi_truth_and_wrongs(*cols)
+    # the truth itself, independently: the shoelace area of the drawn piece
+    F = np.arange(3 * len(T)).reshape(-1, 3)
+    pieces = corner_cell_pieces(T.reshape(-1, 3), F, "voronoi")[:, 0]
+    shoelace = np.array([polygon_area(q) for q in pieces])
+    assert np.allclose(want, shoelace, rtol=1e-10, atol=1e-14)
+    _diagnose(got, want, wrongs, what)
+
+
+@ex.add("40 random acute triangles: the area of (x_i, m_ij, c_T, m_ik), measured by the "
+        "shoelace formula",
+        hint="cut the piece along x_i c_T into two right triangles (right angles at the edge "
+             "midpoints) and use the inscribed angle theorem for the angle at c_T.")
+def _(fn):
+    _voronoi_check(fn, _random_triangles(11, 40, "acute"), "acute triangles")
+
+
+@ex.add("30 random triangles obtuse at x_j or at x_k: the signed area (negative when the "
+        "circumcentre lies beyond the edge x_i x_j or x_i x_k)",
+        hint="the signed distance from m_ij to c_T is ½|x_i − x_j| cot θ_k also when θ_k > 90°.")
+def _(fn):
+    T = np.concatenate([_random_triangles(12, 15, "j"), _random_triangles(13, 15, "k")])
+    _voronoi_check(fn, T, "triangles obtuse at x_j or x_k")
+
+
+@ex.add("the three pieces of 30 random triangles (any shape) add up to the triangle's area",
+        hint="call your formula once per corner with the cyclic relabelling (i, j, k) → "
+             "(j, k, i) → (k, i, j); the circumcentre is shared by the three pieces.")
+def _(fn):
+    fn = _formula(fn, _VOR_NAMES)
+    T = _random_triangles(14, 30)
+    total = np.zeros(len(T))
+    for shift in range(3):
+        total += _values(fn, *_voronoi_inputs(np.roll(T, -shift, axis=1)))
+    area = 0.5 * np.linalg.norm(np.cross(T[:, 1] - T[:, 0], T[:, 2] - T[:, 0]), axis=1)
+    wrongs = [(2 * area, "the pieces add up to twice the area: a factor ½ is missing (each right "
+                         "triangle has area ½ · ½ℓ · ½ℓ cot θ)."),
+              (area / 2, "the pieces add up to half the area: a factor 2 too much in the "
+                         "denominator (⅛, not ⅟₁₆).")]
+    _diagnose(total, area, wrongs, "sum of the three pieces")
+
+
+# --------------------------------------------------------------------------------------
+# cot-identity
+# --------------------------------------------------------------------------------------
+
+ex = exercise("cot-identity", "derive cot θ = a·b / |a × b| for the angle between two vectors",
+              CHAPTER)
+
+
+def _cot_values(fn, A, B):
+    out = []
+    for a, b in zip(A, B):
+        v = np.asarray(fn(a.copy(), b.copy()), dtype=float)
+        if v.shape not in ((), (1,)):
+            raise AssertionError(f"return one number per pair of vectors, got shape {v.shape}.")
+        out.append(float(v.reshape(())))
+    out = np.array(out)
+    if not np.isfinite(out).all():
+        raise AssertionError("the formula gives NaN or infinite values for some inputs.")
+    return out
+
+
+def _cot_wrongs(A, B):
+    dot = np.einsum("ki,ki->k", A, B)
+    cross = np.linalg.norm(np.cross(A, B), axis=1)
+    na, nb = np.linalg.norm(A, axis=1), np.linalg.norm(B, axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return dot / cross, _cot_wrong_list(dot, cross, na, nb)
+
+
+def _cot_wrong_list(dot, cross, na, nb):
+    return [
+        (dot / (na * nb), "this is cos θ. Divide it by sin θ = |a × b| / (|a| |b|); the norms "
+                          "|a| |b| cancel and leave a·b / |a × b|."),
+        (cross / dot, "this is tan θ = sin θ / cos θ; the cotangent is its inverse."),
+        (dot / cross**2, "the cross product is squared: sin θ = |a × b| / (|a||b|), so "
+                         "cos θ / sin θ = (a·b / |a||b|) · (|a||b| / |a × b|) = a·b / |a × b|."),
+        (dot / (cross * na * nb), "extra factor 1/(|a||b|): the norms in cos θ and sin θ cancel."),
+        (np.abs(dot) / cross, "the sign got lost: for an obtuse angle cot θ < 0 (a·b < 0)."),
+        (-dot / cross, "wrong sign: cot θ > 0 for acute angles, where a·b > 0."),
+    ]
+
+
+@ex.add("40 random pairs of 3-vectors: equals cos θ / sin θ of the angle between them",
+        hint="cos θ = a·b / (|a||b|) and sin θ = |a × b| / (|a||b|) for θ ∈ (0, π).")
+def _(fn):
+    rng = np.random.default_rng(21)
+    A, B = rng.standard_normal((40, 3)), rng.standard_normal((40, 3))
+    want, wrongs = _cot_wrongs(A, B)
+    theta = np.arccos(np.einsum("ki,ki->k", A, B)
+                      / (np.linalg.norm(A, axis=1) * np.linalg.norm(B, axis=1)))
+    assert np.allclose(want, 1 / np.tan(theta))
+    _diagnose(_cot_values(fn, A, B), want, wrongs, "random vectors")
+
+
+@ex.add("right angle gives 0, obtuse angles negative values; independent of the lengths "
+        "(a → 3a, b → b/5)",
+        hint="cot θ depends only on the angle; keep the sign of a·b.")
+def _(fn):
+    rng = np.random.default_rng(22)
+    A = rng.standard_normal((20, 3))
+    B = np.cross(A, rng.standard_normal((20, 3)))                     # a ⟂ b
+    B[10:] -= 0.7 * A[10:] * (np.linalg.norm(B[10:], axis=1) / np.linalg.norm(A[10:], axis=1))[:, None]
+    want, wrongs = _cot_wrongs(A, B)
+    _diagnose(_cot_values(fn, A, B), want, wrongs, "right and obtuse angles")
+    _diagnose(_cot_values(fn, 3 * A, B / 5), want, wrongs, "the vectors rescaled")
+
+
+@ex.add("nearly parallel and nearly opposite vectors (θ = 1e-7 and π − 1e-7): accurate to 1e-9 "
+        "relative",
+        hint="avoid arccos: near θ = 0 it loses half of the digits. The identity needs only a "
+             "dot product and the length of a cross product.")
+def _(fn):
+    rng = np.random.default_rng(23)
+    A = rng.standard_normal((10, 3))
+    P = np.cross(A, rng.standard_normal((10, 3)))
+    P *= (np.linalg.norm(A, axis=1) / np.linalg.norm(P, axis=1))[:, None]
+    t = np.array([1e-7, -1e-7] * 5)[:, None]
+    B = np.where(t > 0, 1.0, -1.0) * A * np.cos(np.abs(t)) + np.sin(np.abs(t)) * P
+    want = np.einsum("ki,ki->k", A, B) / np.linalg.norm(np.cross(A, B), axis=1)
+    got = _cot_values(fn, A, B)
+    err = np.abs(got - want) / np.abs(want)
+    if not err.max() <= 1e-9:
+        r = int(np.argmax(err))
+        raise AssertionError(f"for an angle of {'1e-7' if want[r] > 0 else 'π − 1e-7'} you give "
+                             f"{got[r]:.10g}, expected {want[r]:.10g} (relative error "
+                             f"{err.max():.1e}).")
 
 
 def _height_field(seed=0, n=10, amplitude=0.3):
