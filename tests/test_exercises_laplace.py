@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+import sympy
 
 import ddg
 from exercise_suite import exercise_suite
@@ -221,6 +223,86 @@ def test_input_mutation_is_detected():
     report = check("pointwise-laplacian", mutating, verbose=False)
     assert not report.passed
     assert any("modified" in msg for _, ok, msg in report.results if not ok)
+
+
+
+
+# --------------------------------------------------------------------------------------
+# the derivation exercises: a formula, given as a sympy expression or a function
+# --------------------------------------------------------------------------------------
+
+_a, _b = sympy.symbols("alpha beta", positive=True)
+_f1, _f2, _f3, _t1, _t2, _t3 = sympy.symbols("f1 f2 f3 theta1 theta2 theta3", real=True)
+_d1, _d2, _d3 = (_f2 - _f3) ** 2, (_f3 - _f1) ** 2, (_f1 - _f2) ** 2
+
+WEIGHT_RIGHT = (sympy.cot(_a) + sympy.cot(_b)) / 2
+ENERGY_RIGHT = (sympy.cot(_t1) * _d1 + sympy.cot(_t2) * _d2 + sympy.cot(_t3) * _d3) / 4
+
+
+def _weight_numpy(alpha, beta):
+    return 0.5 * (np.cos(alpha) / np.sin(alpha) + np.cos(beta) / np.sin(beta))
+
+
+def _weight_sympy_function(alpha, beta):
+    return sympy.sin(alpha + beta) / (2 * sympy.sin(alpha) * sympy.sin(beta))
+
+
+def _energy_numpy(f1, f2, f3, theta1, theta2, theta3):
+    cot = lambda t: 1 / np.tan(t)  # noqa: E731
+    return 0.25 * (cot(theta1) * (f2 - f3) ** 2 + cot(theta2) * (f3 - f1) ** 2
+                   + cot(theta3) * (f1 - f2) ** 2)
+
+
+REFERENCES["cotan-edge-weight"] = [WEIGHT_RIGHT, _weight_numpy, _weight_sympy_function]
+REFERENCES["dirichlet-energy-triangle"] = [
+    ENERGY_RIGHT, _energy_numpy,
+    # the same energy with θ3 eliminated (θ3 = π − θ1 − θ2) and other symbol names
+    ENERGY_RIGHT.subs(_t3, sympy.pi - _t1 - _t2).subs(
+        {_t1: sympy.Symbol("theta_1"), _t2: sympy.Symbol("theta_2")}),
+]
+
+WEIGHT_WRONG = {
+    "no-half": (sympy.cot(_a) + sympy.cot(_b), "the ½ is missing"),
+    "tangent": ((sympy.tan(_a) + sympy.tan(_b)) / 2, "upside down"),
+    "cosine": ((sympy.cos(_a) + sympy.cos(_b)) / 2, "two edge lengths"),
+    "sign": (-(sympy.cot(_a) + sympy.cot(_b)) / 2, "positive semi-definite"),
+    "quarter": ((sympy.cot(_a) + sympy.cot(_b)) / 4, "not averaged"),
+    "abs": (lambda alpha, beta: np.abs(_weight_numpy(alpha, beta)), "absolute values"),
+    "other-symbols": (sympy.cot(sympy.Symbol("x")), "symbol 'x'"),
+}
+ENERGY_WRONG = {
+    "double": (2 * ENERGY_RIGHT, "twice the Dirichlet energy"),
+    "half": (ENERGY_RIGHT / 2, "applied twice"),
+    "sign": (-ENERGY_RIGHT, "wrong sign"),
+    "swapped": ((sympy.cot(_t2) * _d1 + sympy.cot(_t3) * _d2 + sympy.cot(_t1) * _d3) / 4,
+                "opposite"),
+    "swapped-other": ((sympy.cot(_t3) * _d1 + sympy.cot(_t1) * _d2 + sympy.cot(_t2) * _d3) / 4,
+                      "lecture 004"),
+    "tangent": ((sympy.tan(_t1) * _d1 + sympy.tan(_t2) * _d2 + sympy.tan(_t3) * _d3) / 4,
+                "tangent instead of cotangent"),
+    "values-not-differences": ((sympy.cot(_t1) * _f1**2 + sympy.cot(_t2) * _f2**2
+                                + sympy.cot(_t3) * _f3**2) / 4, "constant"),
+}
+WRONG["cotan-edge-weight"] = {k: v for k, (v, _) in WEIGHT_WRONG.items()} | {"stub": _not_implemented}
+WRONG["dirichlet-energy-triangle"] = ({k: v for k, (v, _) in ENERGY_WRONG.items()}
+                                      | {"stub": _not_implemented})
+
+
+@pytest.mark.parametrize("name, table", [("cotan-edge-weight", WEIGHT_WRONG),
+                                         ("dirichlet-energy-triangle", ENERGY_WRONG)])
+def test_typical_wrong_formulas_get_their_own_hint(name, table):
+    for label, (answer, words) in table.items():
+        report = check(name, answer, verbose=False)
+        assert report.status == "failed", label
+        messages = " ".join(msg for _, ok, msg in report.results if not ok)
+        assert words in messages, (label, messages)
+
+
+@pytest.mark.parametrize("name", ["cotan-edge-weight", "dirichlet-energy-triangle"])
+def test_untouched_derivation_stub_is_not_attempted(name):
+    def stub(*args):
+        raise NotImplementedError  # your code here
+    assert check(name, stub, verbose=False).status == "not attempted"
 
 
 (test_every_exercise_of_the_chapter_is_tested, test_reference_solution_passes,

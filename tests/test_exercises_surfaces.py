@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import sympy
 
 from ddg.exercises import check
 from exercise_suite import exercise_suite
@@ -192,6 +193,97 @@ def test_ellipsoid_area_formula():
     assert np.isclose(ellipsoid_area(0.6, 1.0, 0.8), ellipsoid_area(1.0, 0.8, 0.6))
     with pytest.raises(ValueError):
         ellipsoid_area(1.0, 1.0, 0.0)
+
+
+# --------------------------------------------------------------------------------------
+# the derivation exercises: formulas as sympy expressions or functions
+# --------------------------------------------------------------------------------------
+
+_fx, _fy, _fxx, _fxy, _fyy = sympy.symbols("f_x f_y f_xx f_xy f_yy", real=True)
+_W = sympy.sqrt(1 + _fx**2 + _fy**2)
+_det = _fxx * _fyy - _fxy**2
+_trace = (1 + _fy**2) * _fxx - 2 * _fx * _fy * _fxy + (1 + _fx**2) * _fyy
+K_RIGHT = _det / _W**4
+H_RIGHT = -_trace / (2 * _W**3)
+_al, _rho = sympy.symbols("alpha rho", positive=True)
+KG_RIGHT = sympy.cot(_al) / _rho
+
+
+def _graph_K_from_parametrization(fx, fy, fxx, fxy, fyy):
+    """K derived by sympy from x = (u, v, f) with a quadratic f of the given derivatives."""
+    u, v = sympy.symbols("u v", real=True)
+    f = fx * u + fy * v + (fxx * u**2 + 2 * fxy * u * v + fyy * v**2) / 2
+    X = sympy.Matrix([u, v, f])
+    J = X.jacobian([u, v])
+    g = J.T * J
+    c = J[:, 0].cross(J[:, 1])
+    n = c / sympy.sqrt(c.dot(c))
+    h = sympy.Matrix(2, 2, lambda i, j: -n.dot(X.diff((u, v)[i]).diff((u, v)[j])))
+    return sympy.simplify((h.det() / g.det()).subs({u: 0, v: 0}))
+
+
+def _kg_numpy(alpha, rho):
+    return np.cos(alpha) / (np.sin(alpha) * rho)
+
+
+REFERENCES["graph-gaussian-curvature"] = [K_RIGHT, _graph_K_from_parametrization,
+                                          lambda fx, fy, fxx, fxy, fyy: (fxx * fyy - fxy**2)
+                                          / (1 + fx**2 + fy**2) ** 2]
+REFERENCES["graph-mean-curvature"] = [H_RIGHT, sympy.together(H_RIGHT.subs(_fx, sympy.Symbol("fx")))]
+REFERENCES["cap-geodesic-curvature"] = [KG_RIGHT, _kg_numpy,
+                                        sympy.cos(_al) / (_rho * sympy.sin(_al))]
+
+K_WRONG = {
+    "hessian-only": (_det, "critical point only"),
+    "one-W2": (_det / _W**2, "inside det h"),
+    "W3": (_det / _W**3, "power of W"),
+    "sign": (-_det / _W**4, "orientation"),
+    "plus": ((_fxx * _fyy + _fxy**2) / _W**4, "with a minus"),
+}
+H_WRONG = {
+    "sign": (-H_RIGHT, "wrong sign"),
+    "trace": (2 * H_RIGHT, "lecture 004"),
+    "minus-half-laplacian": (-(_fxx + _fyy) / 2, "only where"),
+    "half-laplacian": ((_fxx + _fyy) / 2, "metric"),
+    "trace-of-h": (-(_fxx + _fyy) / (2 * _W), "not ½ tr(g⁻¹h)"),
+    "W1": (-_trace / (2 * _W), "power of W"),
+}
+KG_WRONG = {
+    "space-curvature": (1 / (_rho * sympy.sin(_al)), "curvature of the circle in space"),
+    "tangent": (sympy.tan(_al) / _rho, "tan instead of cot"),
+    "no-radius": (sympy.cot(_al), "radius is missing"),
+    "sign": (-sympy.cot(_al) / _rho, "wrong sign"),
+    "cos-over-rho": (sympy.cos(_al) / _rho, "ρ sin α"),
+}
+WRONG["graph-gaussian-curvature"] = {k: v for k, (v, _) in K_WRONG.items()} | {"stub": _not_implemented}
+WRONG["graph-mean-curvature"] = {k: v for k, (v, _) in H_WRONG.items()} | {"stub": _not_implemented}
+WRONG["cap-geodesic-curvature"] = {k: v for k, (v, _) in KG_WRONG.items()} | {"stub": _not_implemented}
+
+
+@pytest.mark.parametrize("name, table", [("graph-gaussian-curvature", K_WRONG),
+                                         ("graph-mean-curvature", H_WRONG),
+                                         ("cap-geodesic-curvature", KG_WRONG)])
+def test_typical_wrong_formulas_get_their_own_hint(name, table):
+    for label, (answer, words) in table.items():
+        report = check(name, answer, verbose=False)
+        assert report.status == "failed", label
+        messages = " ".join(msg for _, ok, msg in report.results if not ok)
+        assert words in messages, (label, messages)
+
+
+@pytest.mark.parametrize("name", ["graph-gaussian-curvature", "graph-mean-curvature",
+                                  "cap-geodesic-curvature"])
+def test_untouched_derivation_stub_is_not_attempted(name):
+    def stub(*args):
+        raise NotImplementedError  # your code here
+    assert check(name, stub, verbose=False).status == "not attempted"
+
+
+def test_formula_with_a_foreign_symbol_is_refused_by_name():
+    report = check("graph-gaussian-curvature", K_RIGHT + sympy.Symbol("x") * 0 + sympy.Symbol("u"),
+                   verbose=False)
+    assert report.status == "failed"
+    assert "'u'" in report.results[0][2]
 
 
 (test_every_exercise_of_the_chapter_is_tested, test_reference_solution_passes,

@@ -1,24 +1,36 @@
 """Exercises of the chapter "The Laplace–Beltrami operator".
 
-===========================  ==================================================================
-name                         the reader implements
-===========================  ==================================================================
-``uniform-laplacian``        ``fn(V, F) -> (n, n)`` the normalized uniform Laplacian
-                             :math:`D^{-1}A - I` (``V`` is not used: that is the point)
-``cotan-weights``            ``fn(V, F) -> (n_e,)`` the cotan weights
-                             :math:`\\tfrac12(\\cot\\alpha_{ij} + \\cot\\beta_{ij})` in the
-                             order of ``Topology(F).edges``
-``cotan-laplacian``          ``fn(V, F) -> (n, n)`` the stiffness matrix :math:`L_w`
-                             (negative semi-definite, igl's sign)
-``pointwise-laplacian``      ``fn(V, F, f) -> (n,)`` the pointwise Laplace–Beltrami
-                             :math:`M^{-1}L_w f` with the mixed vertex areas
-``implicit-smoothing-step``  ``fn(V, F, u, t) -> (n,)`` one backward-Euler heat step,
-                             :math:`(M - tL_w)u_1 = M u` with the barycentric mass
-===========================  ==================================================================
+=============================  ================================================================
+name                           the reader implements
+=============================  ================================================================
+``uniform-laplacian``          ``fn(V, F) -> (n, n)`` the normalized uniform Laplacian
+                               :math:`D^{-1}A - I` (``V`` is not used: that is the point)
+``cotan-weights``              ``fn(V, F) -> (n_e,)`` the cotan weights
+                               :math:`\\tfrac12(\\cot\\alpha_{ij} + \\cot\\beta_{ij})` in the
+                               order of ``Topology(F).edges``
+``cotan-laplacian``            ``fn(V, F) -> (n, n)`` the stiffness matrix :math:`L_w`
+                               (negative semi-definite, igl's sign)
+``pointwise-laplacian``        ``fn(V, F, f) -> (n,)`` the pointwise Laplace–Beltrami
+                               :math:`M^{-1}L_w f` with the mixed vertex areas
+``implicit-smoothing-step``    ``fn(V, F, u, t) -> (n,)`` one backward-Euler heat step,
+                               :math:`(M - tL_w)u_1 = M u` with the barycentric mass
+``cotan-edge-weight``          derivation: the weight of an edge from its two opposite
+                               angles, ``fn(alpha, beta)`` or a sympy expression in
+                               ``alpha, beta``
+``dirichlet-energy-triangle``  derivation: :math:`\\tfrac12\\int_T\\lVert\\nabla f\\rVert^2` of
+                               the linear interpolant on one triangle, ``fn(f1, f2, f3,
+                               theta1, theta2, theta3)`` or a sympy expression in these names
+=============================  ================================================================
 
 Matrices may be returned dense or as SciPy sparse matrices. Every check compares with a value
 worked out by hand, an identity, or the reference implementation in :mod:`ddg.operators` on
 generated meshes with fixed seeds, and raises ``AssertionError`` saying what differed.
+
+The two derivation exercises take a formula: a function of the named arguments (NumPy or
+sympy inside) or a sympy expression in symbols with those names. The checks evaluate it at
+random arguments (fixed seeds); when the answer equals a typical wrong formula (a missing
+½, tangent for cotangent, a swapped angle, the other sign) the message names the step of the
+derivation that produced it.
 """
 
 from __future__ import annotations
@@ -334,3 +346,257 @@ def _(fn):
 def _height_field(seed=0, n=8, amplitude=0.3):
     """A delaunay grid lifted to random heights (see :func:`ddg.exercises._samples.height_field`)."""
     return _hf(seed, n, amplitude, kind="delaunay")
+
+
+# --------------------------------------------------------------------------------------
+# derivation exercises: the answer is a formula (a function or a sympy expression)
+# --------------------------------------------------------------------------------------
+
+def _formula(answer, names):
+    """The reader's formula as a NumPy function of the arguments ``names`` (in this order).
+
+    ``answer`` is a sympy expression in symbols with these names, or a function of them
+    that builds a sympy expression (called with symbols) or computes with NumPy (called with
+    arrays). Symbols are matched by name; underscores are ignored (``f_x`` = ``fx``).
+    """
+    import sympy
+
+    from . import _is_sympy
+
+    key = {n.replace("_", ""): n for n in names}
+    if _is_sympy(answer):
+        expr = answer
+    else:
+        try:
+            expr = answer(*sympy.symbols(list(names), real=True))
+        except NotImplementedError:
+            raise
+        except Exception:  # noqa: BLE001 -- NumPy code called with symbols: use it numerically
+            expr = None
+        if expr is None or not _is_sympy(expr) or isinstance(expr, sympy.Basic) and expr.is_number:
+            return lambda *args: np.broadcast_to(np.asarray(answer(*args), dtype=float),
+                                                 np.broadcast(*args).shape)
+    expr = sympy.sympify(expr)
+    if not isinstance(expr, sympy.Expr):
+        raise AssertionError(f"expected one scalar expression, got a {type(expr).__name__}.")
+    by_name = {}
+    for s in expr.free_symbols:
+        k = s.name.replace("_", "")
+        if k not in key:
+            raise AssertionError(f"your expression contains the symbol {s.name!r}; it may only "
+                                 f"use {', '.join(names)}.")
+        by_name[key[k]] = s
+    args = [by_name.get(n, sympy.Symbol(n)) for n in names]
+    f = sympy.lambdify(args, expr, "numpy")
+    return lambda *a: np.broadcast_to(np.asarray(f(*a), dtype=float), np.broadcast(*a).shape).copy()
+
+
+def _compare(got, want, candidates, what, tol=1e-9):
+    """Raise AssertionError unless ``got`` ≈ ``want``; name the mistake when ``got`` matches
+    one of the ``candidates`` ``[(values, message), ...]``."""
+    got = np.asarray(got, dtype=float)
+    want = np.asarray(want, dtype=float)
+    if got.shape != want.shape:
+        raise AssertionError(f"{what}: expected {want.shape} values, got {got.shape}.")
+    scale = 1.0 + np.abs(want)
+    if np.all(np.abs(got - want) <= tol * scale):
+        return
+    for values, message in candidates:
+        values = np.asarray(values, dtype=float)
+        if np.all(np.isfinite(got)) and np.all(np.abs(got - values) <= tol * (1.0 + np.abs(values))):
+            raise AssertionError(f"{what}: {message}")
+    k = int(np.argmax(np.where(np.isfinite(got), np.abs(got - want) / scale, np.inf)))
+    raise AssertionError(f"{what}: at sample {k} your formula gives {got.flat[k]:.6g}, "
+                         f"the exact value is {want.flat[k]:.6g}.")
+
+
+def _cot(x):
+    return np.cos(x) / np.sin(x)
+
+
+# --------------------------------------------------------------------------------------
+# cotan-edge-weight
+# --------------------------------------------------------------------------------------
+
+ex = exercise("cotan-edge-weight", "derivation: the cotan weight of an edge from its two "
+              "opposite angles", CHAPTER)
+
+_HALF = ("this is cot α + cot β, twice the weight: the ½ is missing. The cell boundary "
+         "runs between the edge *midpoints*, so the flux through one triangle is "
+         "½ ∇f|_T · (x_j − x_k)^⊥ and each fraction ⟨·,·⟩/(4A_T) is ½ cot θ.")
+_TAN = ("this is ½(tan α + tan β): the ratio is upside down. ⟨x_i − x_k, x_j − x_k⟩ = "
+        "|a||b| cos θ and 2A_T = |a||b| sin θ, so the fraction is cos θ / sin θ = cot θ.")
+_COS = ("this is ½(cos α + cos β): the dot product was divided by the two edge lengths; the "
+        "flux divides it by 2A_T = |a||b| sin θ, which leaves cot θ.")
+_SIGN = ("this is −½(cot α + cot β), the entry of lecture 004's positive semi-definite "
+         "stiffness matrix L = −L_w. The weight (the off-diagonal entry of ddg's L_w) is "
+         "+½(cot α + cot β): the flux ∫∇f·ν ds of a function that grows towards v_j is positive.")
+_QUARTER = ("this is ¼(cot α + cot β), half the weight: each of the two triangles at the edge "
+            "contributes ½ cot of its opposite angle, and the two contributions add up (they "
+            "are not averaged).")
+_ABS = ("the weight must be negative when α + β > π (a non-Delaunay edge): "
+        "cot α + cot β = sin(α + β) / (sin α sin β). Do not take absolute values.")
+
+
+def _weight_candidates(a, b):
+    c = _cot(a) + _cot(b)
+    return [(c, _HALF), (0.5 * (np.tan(a) + np.tan(b)), _TAN), (0.5 * (np.cos(a) + np.cos(b)), _COS),
+            (-0.5 * c, _SIGN), (0.25 * c, _QUARTER), (np.abs(0.5 * c), _ABS)]
+
+
+@ex.add("200 random pairs of opposite angles with α + β < π: ½(cot α + cot β)",
+        hint="integrate the constant gradient of the linear interpolant over the part of the "
+             "cell boundary in each triangle, as in the proof above.")
+def _(answer):
+    rng = np.random.default_rng(11)
+    a = rng.uniform(0.05, np.pi - 0.1, 200)
+    b = rng.uniform(0.02, 1.0, 200) * (np.pi - a)
+    got = _formula(answer, ("alpha", "beta"))(a, b)
+    _compare(got, 0.5 * (_cot(a) + _cot(b)), _weight_candidates(a, b), "the edge weight")
+
+
+@ex.add("special edges: the diagonal of a square (two right angles) has weight 0, an edge of "
+        "equilateral triangles 1/√3, the diagonal of a rhombus with 45° opposite angles 1",
+        hint="cot 90° = 0, cot 60° = 1/√3, cot 45° = 1.")
+def _(answer):
+    a = np.array([np.pi / 2, np.pi / 3, np.pi / 4])
+    got = _formula(answer, ("alpha", "beta"))(a, a)
+    _compare(got, [0.0, 1 / np.sqrt(3), 1.0], _weight_candidates(a, a),
+             "the weights of (90°, 90°), (60°, 60°), (45°, 45°)", tol=1e-12)
+
+
+@ex.add("non-Delaunay edges: negative when α + β > π, zero when α + β = π",
+        hint="cot α + cot β = sin(α + β) / (sin α sin β): the sign is the sign of sin(α + β).")
+def _(answer):
+    rng = np.random.default_rng(12)
+    a = rng.uniform(0.6, 2.9, 100)
+    b = np.pi - a + rng.uniform(0.01, 0.2, 100) * a
+    b = np.minimum(b, np.pi - 0.02)
+    a = np.r_[a, 0.7, 1.9]
+    b = np.r_[b, np.pi - 0.7, np.pi - 1.9]
+    got = _formula(answer, ("alpha", "beta"))(a, b)
+    _compare(got, 0.5 * (_cot(a) + _cot(b)), _weight_candidates(a, b),
+             "the weight of edges with α + β ≥ π")
+
+
+@ex.add("the off-diagonal entries of ddg.cotan_laplacian on a jittered grid, from the two "
+        "opposite angles of every interior edge (ddg.corner_angles)",
+        hint="α_ij and β_ij are the angles *opposite* the edge ij, one in each triangle.")
+def _(answer):
+    from ..geometry import corner_angles
+
+    V, F = grid(6, 5, "jittered", jitter=0.4, seed=5)
+    topo = Topology(F)
+    theta = corner_angles(V, F).ravel()
+    order = np.argsort(topo.halfedge_edge, kind="stable")
+    he = topo.halfedge_edge[order]
+    interior = np.flatnonzero(np.bincount(he, minlength=topo.n_edges) == 2)
+    first = np.searchsorted(he, interior)
+    a, b = theta[order[first]], theta[order[first + 1]]
+    L = cotan_laplacian(V, F).tocsr()
+    E = topo.edges[interior]
+    want = np.asarray(L[E[:, 0], E[:, 1]]).ravel()
+    got = _formula(answer, ("alpha", "beta"))(a, b)
+    _compare(got, want, _weight_candidates(a, b), "the weights of the interior edges")
+
+
+# --------------------------------------------------------------------------------------
+# dirichlet-energy-triangle
+# --------------------------------------------------------------------------------------
+
+ex = exercise("dirichlet-energy-triangle", "derivation: the Dirichlet energy of a linear "
+              "function on one triangle", CHAPTER)
+
+_E_NAMES = ("f1", "f2", "f3", "theta1", "theta2", "theta3")
+
+
+def _random_triangles(k, seed, obtuse=True):
+    """``k`` triangles with vertices in the plane: (X (k, 3, 2), angles (k, 3))."""
+    rng = np.random.default_rng(seed)
+    X = rng.standard_normal((k, 3, 2))
+    if not obtuse:  # an acute triangle: perturb an equilateral one a little
+        eq = np.array([[0.0, 0], [1, 0], [0.5, np.sqrt(3) / 2]])
+        X = eq + 0.12 * rng.standard_normal((k, 3, 2))
+    a = np.roll(X, -1, axis=1) - X
+    b = np.roll(X, -2, axis=1) - X
+    cross = np.abs(a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0])
+    theta = np.arctan2(cross, np.einsum("kci,kci->kc", a, b))
+    return X, theta
+
+
+def _dirichlet_exact(X, f):
+    """½ A_T |∇f|² of the linear interpolant of f (k, 3) on the triangles X (k, 3, 2)."""
+    D = np.stack([X[:, 1] - X[:, 0], X[:, 2] - X[:, 0]], axis=1)        # rows: edges from x1
+    df = np.stack([f[:, 1] - f[:, 0], f[:, 2] - f[:, 0]], axis=1)
+    grad = np.linalg.solve(D, df[..., None])[..., 0]                    # D ∇f = Δf
+    area = 0.5 * np.abs(np.linalg.det(D))
+    return 0.5 * area * (grad**2).sum(axis=1)
+
+
+def _energy_candidates(f, t):
+    d1, d2, d3 = (f[:, 1] - f[:, 2]) ** 2, (f[:, 2] - f[:, 0]) ** 2, (f[:, 0] - f[:, 1]) ** 2
+    c1, c2, c3 = _cot(t[:, 0]), _cot(t[:, 1]), _cot(t[:, 2])
+    right = 0.25 * (c1 * d1 + c2 * d2 + c3 * d3)
+    swapped = ("the cotangents are paired with the wrong edges: the squared difference "
+               "(f_a − f_b)² across the edge ab carries the cotangent of the angle *opposite* "
+               "that edge (θ3 for f1 − f2). Pairing an edge with an angle at one of its own "
+               "end points is the angle swap in the last line of lecture 004's derivation.")
+    return [
+        (2 * right, "this is ∫_T |∇f|², twice the Dirichlet energy E = ½∫_T |∇f|² dA."),
+        (0.5 * right, "this is half the energy: each of the three terms is ¼ cot θ_c (f_a − f_b)² "
+                      "— ½ from E = ½∫|∇f|² and ½ from ⟨·,·⟩/(4A_T) = ½ cot θ; one ½ was "
+                      "applied twice."),
+        (-right, "wrong sign: the energy is ½∫|∇f|² = −½ fᵀL_w f ≥ 0 with ddg's L_w; "
+                 "+½ fᵀL_w f has the other sign."),
+        (0.25 * (c2 * d1 + c3 * d2 + c1 * d3), swapped),
+        (0.25 * (c3 * d1 + c1 * d2 + c2 * d3), swapped),
+        (0.25 * (np.tan(t[:, 0]) * d1 + np.tan(t[:, 1]) * d2 + np.tan(t[:, 2]) * d3),
+         "tangent instead of cotangent: ⟨a, b⟩ / (2A_T) = cos θ / sin θ = cot θ."),
+        (0.25 * np.abs(c1 * d1 + c2 * d2 + c3 * d3) + 0 * d1, "no absolute values are needed: "
+         "the sum is ½A|∇f|² ≥ 0 although one cotangent of an obtuse triangle is negative."),
+    ]
+
+
+@ex.add("300 random triangles (acute and obtuse) and random vertex values: ½ A_T |∇f|²",
+        hint="∇f|_T from the three hat gradients, |∇f|² = Σ (f_a − f_b)²-terms, and "
+             "⟨x_a − x_c, x_b − x_c⟩ / (2A_T) = cot θ_c.")
+def _(answer):
+    X, t = _random_triangles(300, 21)
+    f = np.random.default_rng(22).standard_normal((300, 3))
+    got = _formula(answer, _E_NAMES)(f[:, 0], f[:, 1], f[:, 2], t[:, 0], t[:, 1], t[:, 2])
+    _compare(got, _dirichlet_exact(X, f), _energy_candidates(f, t), "the energy", tol=1e-8)
+
+
+@ex.add("depends only on differences: zero for constant f, unchanged when a constant is added",
+        hint="∇f does not see constants; write the energy in terms of f_a − f_b.")
+def _(answer):
+    X, t = _random_triangles(50, 23, obtuse=False)
+    f = np.random.default_rng(24).standard_normal((50, 3))
+    fn = _formula(answer, _E_NAMES)
+    c = np.full(50, 1.7)
+    zero = fn(c, c, c, t[:, 0], t[:, 1], t[:, 2])
+    if not np.abs(zero).max() < 1e-10:
+        raise AssertionError(f"the energy of the constant f = 1.7 is {zero[np.argmax(np.abs(zero))]:.3g}, "
+                             "not 0.")
+    e0 = fn(f[:, 0], f[:, 1], f[:, 2], t[:, 0], t[:, 1], t[:, 2])
+    e1 = fn(f[:, 0] + 3.0, f[:, 1] + 3.0, f[:, 2] + 3.0, t[:, 0], t[:, 1], t[:, 2])
+    if not np.allclose(e0, e1, rtol=1e-9, atol=1e-12):
+        raise AssertionError("adding 3 to all three values changed the energy.")
+
+
+@ex.add("summed over the faces of a noisy sphere it is −½ fᵀL_w f (ddg.cotan_laplacian), "
+        "with the corner angles of ddg.corner_angles",
+        hint="the energy of the mesh is the sum of the triangle energies, and −½ fᵀL_w f "
+             "collects the same cot terms edge by edge.")
+def _(answer):
+    from ..geometry import corner_angles
+
+    V, F = _noisy_sphere(3)
+    f = np.sin(2 * V[:, 0]) + V[:, 1] * V[:, 2]
+    t = corner_angles(V, F)
+    fF = f[F]
+    got = _formula(answer, _E_NAMES)(fF[:, 0], fF[:, 1], fF[:, 2], t[:, 0], t[:, 1], t[:, 2])
+    want = -0.5 * f @ (cotan_laplacian(V, F) @ f)
+    total = np.array([got.sum()])
+    cands = [(np.array([c.sum()]), m) for c, m in _energy_candidates(fF, t)]
+    _compare(total, np.array([want]), cands, "the total energy", tol=1e-9)

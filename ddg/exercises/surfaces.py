@@ -12,7 +12,17 @@ name                              the reader implements
 ``normal-curvature``              ``fn(g, h, w) -> (k,)`` ``κ_n(w) = wᵀ h w / wᵀ g w``
 ``surface-area-by-quadrature``    ``fn(x, domain, n) -> float`` the area
                                   ``∬ sqrt(det g) du dv``
+``graph-gaussian-curvature``      derivation: ``K`` of the graph ``z = f(x, y)`` as a formula in
+                                  ``f_x, f_y, f_xx, f_xy, f_yy``
+``graph-mean-curvature``          derivation: ``H`` of the graph (normal ``x_u × x_v``, the
+                                  book's ``H = tr(S) / 2``) in the same five names
+``cap-geodesic-curvature``        derivation: the geodesic curvature ``k_g(alpha, rho)`` of the
+                                  circle of polar angle ``alpha`` on the sphere of radius ``rho``
 ================================  ==============================================================
+
+The derivation exercises take a formula: a function of the named arguments or a sympy
+expression in symbols with those names (see :mod:`ddg.exercises.laplace`); typical wrong
+formulas get a message naming the step that went wrong.
 
 A parametrization ``x`` is a function of two arrays ``u, v`` of one shape ``s`` returning the
 points, shape ``s + (3,)``. The references are the exact fields of :mod:`ddg.surfaces`
@@ -403,3 +413,205 @@ def _(fn):
     x = lambda u, v: 1e-3 * s.point(u, v)  # noqa: E731
     want = 1e-6 * np.pi * (2 + np.sinh(2.0))     # 2π ∫ cosh² v dv over [-1, 1]
     _rel(_area(fn, x, s.domain), want, 1e-4, "area of the scaled catenoid band")
+
+
+# --------------------------------------------------------------------------------------
+# derivation exercises: curvatures of a graph, geodesic curvature of a circle of latitude
+# --------------------------------------------------------------------------------------
+
+from .laplace import _compare, _formula  # noqa: E402  (the shared formula helpers)
+
+_GRAPH_NAMES = ("f_x", "f_y", "f_xx", "f_xy", "f_yy")
+
+
+def _graph_samples(seed, k=200, critical=False):
+    rng = np.random.default_rng(seed)
+    d = rng.uniform(-1.5, 1.5, (5, k))
+    if critical:
+        d[:2] = 0.0
+    return d
+
+
+def _graph_K(fx, fy, fxx, fxy, fyy):
+    return (fxx * fyy - fxy**2) / (1 + fx**2 + fy**2) ** 2
+
+
+def _graph_H(fx, fy, fxx, fxy, fyy):
+    return -((1 + fy**2) * fxx - 2 * fx * fy * fxy + (1 + fx**2) * fyy) / (2 * (1 + fx**2 + fy**2) ** 1.5)
+
+
+def _graph_fields(seed=0):
+    """Derivatives of three graphs at random points and their exact K, H (ddg.surface_tools)."""
+    import sympy
+
+    u, v = sympy.symbols("u v", real=True)
+    graphs = [u**2 / 2 + 0.3 * u * v + v**2, 0.8 * (u**2 - v**2) / 2 + 0.2 * u,
+              sympy.sin(u) * sympy.cos(0.7 * v) + 0.5 * u * v]
+    rng = np.random.default_rng(seed)
+    cols, K, H = [], [], []
+    for f in graphs:
+        s = _surfaces.ParametricSurface((u, v, f), u, v, ((-1, 1), (-1, 1)), (False, False),
+                                        "graph", simplify=False)
+        uu, vv = rng.uniform(-1, 1, 40), rng.uniform(-1, 1, 40)
+        d = [sympy.lambdify((u, v), f.diff(*w), "numpy") for w in ((u,), (v,), (u, u), (u, v), (v, v))]
+        cols.append(np.stack([np.broadcast_to(di(uu, vv), uu.shape) for di in d]))
+        fields = surface_fields(s, uu, vv)
+        K.append(fields["K"])
+        H.append(fields["H"])
+    return np.concatenate(cols, axis=1), np.concatenate(K), np.concatenate(H)
+
+
+def _K_candidates(d):
+    fx, fy, fxx, fxy, fyy = d
+    W2 = 1 + fx**2 + fy**2
+    det = fxx * fyy - fxy**2
+    return [
+        (det, "this is det Hess f, the value at a critical point only: K = det h / det g with "
+              "det g = 1 + f_x² + f_y² = W² and h = Hess f / W, so det h = det Hess f / W²."),
+        (det / W2, "you divided by det g = W² but not by the W² inside det h: h_ij = f_ij / W "
+                  "(n = (−f_x, −f_y, 1) / W), so det h = det Hess f / W²."),
+        (det / W2**1.5, "the power of W = √(1 + f_x² + f_y²) is off: K = det h / det g = "
+                        "(det Hess f / W²) / W² = det Hess f / W⁴."),
+        (-det / W2**2, "wrong sign: det h = det(Hess f)/W² does not depend on the orientation "
+                       "of the normal (both entries of h change sign)."),
+        ((fxx * fyy + fxy**2) / W2**2, "det Hess f = f_xx f_yy − f_xy², with a minus."),
+    ]
+
+
+def _H_candidates(d):
+    fx, fy, fxx, fxy, fyy = d
+    W = np.sqrt(1 + fx**2 + fy**2)
+    right = _graph_H(fx, fy, fxx, fxy, fyy)
+    return [
+        (-right, "wrong sign: with n = x_u × x_v / |x_u × x_v| = (−f_x, −f_y, 1) / W (pointing "
+                 "up) the second fundamental form is h_ij = −⟨n, ∂_ij x⟩ = −f_ij / W."),
+        (2 * right, "this is tr S = κ1 + κ2, lecture 004's H; the book's H is ½ tr S."),
+        (-0.5 * (fxx + fyy) + 0 * W, "this is −½ Δf, correct only where ∇f = 0: the metric "
+                                     "g = I + ∇f ∇fᵀ enters through S = g⁻¹h."),
+        (0.5 * (fxx + fyy) + 0 * W, "this is ½ Δf: the metric g = I + ∇f ∇fᵀ is missing "
+                                    "(S = g⁻¹h) and so is the sign of h_ij = −f_ij / W."),
+        (-0.5 * (fxx + fyy) / W, "this is ½ tr h, not ½ tr(g⁻¹h): the shape operator is "
+                                 "S = g⁻¹h with g⁻¹ = I − ∇f ∇fᵀ / W²."),
+        (right * W**2, "the power of W is off: ½ tr(g⁻¹h) with h = −Hess f / W and "
+                       "g⁻¹ = (I − ∇f ∇fᵀ / W²) gives W³ in the denominator."),
+    ]
+
+
+# graph-gaussian-curvature ---------------------------------------------------------------
+
+ex = exercise("graph-gaussian-curvature", "derivation: the Gaussian curvature of a graph "
+              "z = f(x, y)", CHAPTER)
+
+
+@ex.add("critical points (f_x = f_y = 0): K = f_xx f_yy − f_xy²",
+        hint="at a critical point g = I and h = −Hess f, so K = det h.")
+def _(answer):
+    d = _graph_samples(31, critical=True)
+    got = _formula(answer, _GRAPH_NAMES)(*d)
+    _compare(got, _graph_K(*d), _K_candidates(d), "K at critical points")
+
+
+@ex.add("200 random values of the five derivatives: K = det h / det g",
+        hint="x = (u, v, f): g = I + ∇f ∇fᵀ, det g = 1 + f_x² + f_y², "
+             "h_ij = −⟨n, ∂_ij x⟩ with n = (−f_x, −f_y, 1) / √det g.")
+def _(answer):
+    d = _graph_samples(32)
+    got = _formula(answer, _GRAPH_NAMES)(*d)
+    _compare(got, _graph_K(*d), _K_candidates(d), "K")
+
+
+@ex.add("three graphs (paraboloid, saddle, a sine hill) at random points: the K of "
+        "ddg.surface_tools.surface_fields",
+        hint="your formula is evaluated at the derivatives of each f; it must not use x or y.")
+def _(answer):
+    d, K, _ = _graph_fields(1)
+    got = _formula(answer, _GRAPH_NAMES)(*d)
+    _compare(got, K, _K_candidates(d), "K of the three graphs", tol=1e-8)
+
+
+# graph-mean-curvature ---------------------------------------------------------------------
+
+ex = exercise("graph-mean-curvature", "derivation: the mean curvature of a graph z = f(x, y)",
+              CHAPTER)
+
+
+@ex.add("critical points (f_x = f_y = 0): H = −½(f_xx + f_yy) for the upward normal",
+        hint="at a critical point g = I, n = (0, 0, 1) and h = −Hess f.")
+def _(answer):
+    d = _graph_samples(41, critical=True)
+    got = _formula(answer, _GRAPH_NAMES)(*d)
+    _compare(got, _graph_H(*d), _H_candidates(d), "H at critical points")
+
+
+@ex.add("200 random values of the five derivatives: H = ½ tr(g⁻¹h)",
+        hint="g⁻¹ = (I − ∇f ∇fᵀ / W²) with W² = 1 + f_x² + f_y² and h = −Hess f / W.")
+def _(answer):
+    d = _graph_samples(42)
+    got = _formula(answer, _GRAPH_NAMES)(*d)
+    _compare(got, _graph_H(*d), _H_candidates(d), "H")
+
+
+@ex.add("three graphs (paraboloid, saddle, a sine hill) at random points: the H of "
+        "ddg.surface_tools.surface_fields",
+        hint="the book's H = ½(κ1 + κ2) with the normal x_u × x_v / |x_u × x_v|.")
+def _(answer):
+    d, _, H = _graph_fields(2)
+    got = _formula(answer, _GRAPH_NAMES)(*d)
+    _compare(got, H, _H_candidates(d), "H of the three graphs", tol=1e-8)
+
+
+# cap-geodesic-curvature -------------------------------------------------------------------
+
+ex = exercise("cap-geodesic-curvature", "derivation: the geodesic curvature of a circle of "
+              "latitude on a sphere", CHAPTER)
+
+
+def _kg_candidates(alpha, rho):
+    return [
+        (1 / (rho * np.sin(alpha)), "this is the curvature of the circle in space, 1/(ρ sin α). "
+                                    "Its component along the conormal η (the unit tangent of the "
+                                    "sphere perpendicular to the circle) is the geodesic "
+                                    "curvature; the rest is the normal curvature 1/ρ."),
+        (np.tan(alpha) / rho, "tan instead of cot: α is the polar angle measured from the "
+                              "pole at the cap's centre, so k_g vanishes at α = π/2 and grows "
+                              "like 1/(ρα) for small caps."),
+        (np.cos(alpha) / np.sin(alpha) + 0 * rho, "the radius is missing: a curvature has the unit "
+                                                  "1/length, k_g(α, λρ) = k_g(α, ρ) / λ."),
+        (-np.cos(alpha) / (np.sin(alpha) * rho), "wrong sign: with the conormal pointing *into* "
+                                                 "the cap a small cap has k_g > 0 (it bends towards "
+                                                 "its inside, like a circle in the plane)."),
+        (np.cos(alpha) / rho, "the circle's radius is ρ sin α, not ρ: k_g = cos α / (ρ sin α)."),
+    ]
+
+
+@ex.add("the equator (α = π/2) is a great circle: k_g = 0 for every radius",
+        hint="a great circle is a geodesic: its acceleration points along the surface normal.")
+def _(answer):
+    rho = np.array([0.5, 1.0, 3.0])
+    alpha = np.full(3, np.pi / 2)
+    got = _formula(answer, ("alpha", "rho"))(alpha, rho)
+    if not np.abs(got).max() < 1e-12:
+        raise AssertionError(f"at α = π/2 your formula gives {got.tolist()}, not 0.")
+
+
+@ex.add("Gauss–Bonnet at 100 random caps: ∫_cap K dA + k_g · length = 2π(1 − cos α) + "
+        "k_g · 2πρ sin α = 2π",
+        hint="γ(u) = ρ(sin α cos u, sin α sin u, −cos α), k_g = ⟨γ'', η⟩ / |γ'|² with η the unit "
+             "conormal pointing into the cap.")
+def _(answer):
+    rng = np.random.default_rng(51)
+    alpha, rho = rng.uniform(0.05, np.pi - 0.05, 100), rng.uniform(0.2, 5.0, 100)
+    got = _formula(answer, ("alpha", "rho"))(alpha, rho)
+    _compare(got, np.cos(alpha) / (np.sin(alpha) * rho), _kg_candidates(alpha, rho),
+             "k_g of the circle of latitude")
+
+
+@ex.add("scaling: k_g(α, λρ) = k_g(α, ρ) / λ",
+        hint="a curvature has the unit 1/length.")
+def _(answer):
+    alpha = np.array([0.3, 1.0, 2.0])
+    fn = _formula(answer, ("alpha", "rho"))
+    k1, k10 = fn(alpha, np.ones(3)), fn(alpha, np.full(3, 10.0))
+    if not np.allclose(k10 * 10, k1, rtol=1e-10, atol=1e-12):
+        raise AssertionError(f"k_g at ρ = 1: {np.round(k1, 6).tolist()}, at ρ = 10: "
+                             f"{np.round(k10, 6).tolist()} — not 10 times smaller.")
