@@ -207,7 +207,11 @@ def mean_curvature(V, F, mass: str = "mixed") -> np.ndarray:
     return np.where(s < 0, -1.0, 1.0) * np.linalg.norm(Hn, axis=1)
 
 
-def principal_curvatures(V, F, mass: str = "mixed", clip: bool = False):
+_BOUNDARY_RULES = ("mask", "raise")
+
+
+def principal_curvatures(V, F, mass: str = "mixed", clip: bool = False, *,
+                         boundary: str = "mask", rtol: float = 1e-12, strict: bool = False):
     r"""Principal curvatures :math:`\kappa_{1,2} = H \mp \sqrt{H^2 - K}` from the discrete
     :math:`H` (:func:`mean_curvature`) and :math:`K` (:func:`gaussian_curvature`), lecture 003.
 
@@ -219,25 +223,64 @@ def principal_curvatures(V, F, mass: str = "mixed", clip: bool = False):
     ----------
     mass : {"mixed", "barycentric", "voronoi"}
     clip : bool
-        False (default): raise where :math:`H^2 < K`. True: replace :math:`H^2 - K` by 0
-        there (both curvatures equal :math:`H`), an explicit regularization.
+        False (default): raise where :math:`H^2 - K` is negative beyond rounding (see
+        ``rtol``). True: replace :math:`H^2 - K` by 0 wherever it is negative (both
+        curvatures equal :math:`H` there), an explicit regularization.
+    boundary : {"mask", "raise"}
+        The angle defect of a boundary vertex is not a curvature (its cell is cut open), so
+        this formula gives no principal curvatures there. ``"mask"`` (default): return
+        masked arrays with the boundary vertices masked (their hidden data is NaN, so a
+        conversion that drops the mask cannot pass for a curvature); on a closed mesh
+        nothing is masked. ``"raise"``: a :class:`~ddg.MeshError` naming the boundary
+        vertices, if there are any.
+    rtol : float
+        Rounding tolerance: at vertex :math:`v`, :math:`|H^2 - K| \le \mathrm{rtol}\,
+        (H^2 + |K| + 1/A_v)` is rounding and counts as zero, in both directions (the
+        square root would turn a rounding error :math:`\epsilon` into
+        :math:`\sqrt\epsilon`). Here :math:`1/A_v` (:math:`A_v` the vertex area) is the
+        local curvature scale, the curvature of a vertex whose angle defect is one radian.
+        On exactly flat meshes rounding alone gives :math:`|H^2 - K|` of about
+        :math:`10^{-15}` of that scale; the default ``1e-12`` leaves a wide margin and is
+        far below the discretization errors of curved meshes.
+    strict : bool
+        True: no tolerance (``rtol = 0``), every negative :math:`H^2 - K` counts.
 
     Returns
     -------
-    kappa_min, kappa_max : (n,) float arrays (1/length), ``kappa_min <= kappa_max``.
+    kappa_min, kappa_max : (n,) float masked arrays (1/length)
+        ``kappa_min <= kappa_max``; the mask is ``Topology(F).is_boundary_vertex``.
 
     Raises
     ------
     MeshError
-        Where :math:`H^2 < K` and ``clip`` is False (the vertices are named).
+        Where :math:`H^2 - K` is negative beyond the tolerance and ``clip`` is False (the
+        vertices are named), or at boundary vertices with ``boundary="raise"``.
     """
+    if boundary not in _BOUNDARY_RULES:
+        raise ValueError(f"boundary must be one of {_BOUNDARY_RULES}, got {boundary!r}")
+    if not (isinstance(rtol, (int, float, np.integer, np.floating))
+            and not isinstance(rtol, (bool, np.bool_)) and 0 <= rtol < np.inf):
+        raise ValueError(f"rtol must be a finite number >= 0, got {rtol!r}")
     V, F, topo = _mesh(V, F, need_topology=True)
+    on_boundary = topo.is_boundary_vertex
+    if boundary == "raise" and on_boundary.any():
+        raise MeshError(f"no principal curvatures at the {int(on_boundary.sum())} boundary vertices "
+                        f"{_listing(np.flatnonzero(on_boundary))} (their angle defect is not a "
+                        "curvature); boundary='mask' returns them masked")
     H = mean_curvature(V, topo, mass)
-    K = gaussian_curvature(V, topo, mass)
+    A = _positive_areas(V, topo, mass)
+    K = angle_defect(V, topo) / A
     disc = H * H - K
-    if not clip and (disc < 0).any():
-        bad = np.flatnonzero(disc < 0)
+    tol = 0.0 if strict else rtol * (H * H + np.abs(K) + 1.0 / A)
+    negative = (disc < -tol) & ~on_boundary
+    if not clip and negative.any():
+        bad = np.flatnonzero(negative)
         raise MeshError(f"H^2 < K at {bad.size} vertices ({_listing(bad)}); min H^2 - K = "
-                        f"{disc.min():.3g}: pass clip=True to set kappa_1 = kappa_2 = H there")
+                        f"{disc[bad].min():.3g}: pass clip=True to set kappa_1 = kappa_2 = H there")
+    disc[np.abs(disc) <= tol] = 0.0  # rounding decides neither the sign nor sqrt(disc)
     r = np.sqrt(np.maximum(disc, 0.0))
-    return H - r, H + r
+    kmin, kmax = H - r, H + r
+    kmin[on_boundary] = np.nan
+    kmax[on_boundary] = np.nan
+    mask = on_boundary.copy()
+    return np.ma.masked_array(kmin, mask=mask), np.ma.masked_array(kmax, mask=mask.copy())

@@ -117,3 +117,73 @@ def test_gauss_bonnet_with_boundary_on_the_bunny():
     assert (t.euler_characteristic, t.n_boundary_components) == (-3, 5)
     total = ddg.angle_defect(V, t)[~t.is_boundary_vertex].sum() + ddg.boundary_geodesic_curvature(V, t).sum()
     assert total == pytest.approx(2 * np.pi * t.euler_characteristic, abs=1e-9)
+
+
+# --------------------------------------------------------------------------------------
+# principal curvatures: rounding tolerance and boundary vertices
+# --------------------------------------------------------------------------------------
+
+def _flat_meshes():
+    R = np.linalg.qr(np.random.default_rng(0).normal(size=(3, 3)))[0]
+    for kind in ("regular", "jittered", "delaunay"):
+        V, F = ddg.grid(12, 9, kind, seed=1) if kind != "regular" else ddg.grid(12, 9)
+        for scale in (1.0, 1e-6, 1e6):
+            yield V * scale, F
+        yield V @ R.T + [0.3, 5.0, 1.0], F
+
+
+def test_principal_curvatures_of_flat_meshes_by_default():
+    for V, F in _flat_meshes():
+        topo = ddg.Topology(F)
+        k1, k2 = ddg.principal_curvatures(V, F)
+        assert isinstance(k1, np.ma.MaskedArray) and isinstance(k2, np.ma.MaskedArray)
+        assert np.array_equal(k1.mask, topo.is_boundary_vertex)
+        assert np.array_equal(k2.mask, topo.is_boundary_vertex)
+        scale = 1 / np.sqrt(ddg.vertex_areas(V, F)[~topo.is_boundary_vertex])  # 1/length
+        inner_k1, inner_k2 = k1.compressed(), k2.compressed()
+        assert (np.abs(inner_k1) < 1e-12 * scale).all() and (np.abs(inner_k2) < 1e-12 * scale).all()
+        assert np.isnan(k1.data[topo.is_boundary_vertex]).all()  # hidden, and not a number
+
+
+def test_strict_check_sees_the_rounding():
+    V, F = ddg.grid(12, 9)
+    H = ddg.mean_curvature(V, F)
+    K = ddg.gaussian_curvature(V, F)
+    inner = ~ddg.Topology(F).is_boundary_vertex
+    assert ((H * H - K)[inner] < 0).any()  # rounding makes H^2 - K negative somewhere
+    with pytest.raises(ddg.MeshError, match=r"H\^2 < K at"):
+        ddg.principal_curvatures(V, F, strict=True)
+    with pytest.raises(ddg.MeshError, match=r"H\^2 < K at"):
+        ddg.principal_curvatures(V, F, rtol=0)
+    k1, k2 = ddg.principal_curvatures(V, F, strict=True, clip=True)
+    assert np.abs(k1).max() < 1e-5  # sqrt of rounding: why the default tolerance exists
+
+
+def test_principal_curvatures_at_boundary_vertices():
+    V, F = ddg.grid(4, 4)
+    k1, k2 = ddg.principal_curvatures(V, F)  # the example that raised before
+    topo = ddg.Topology(F)
+    assert k1.mask.sum() == topo.is_boundary_vertex.sum() == 16
+    assert np.all(k1.compressed() == 0) and np.all(k2.compressed() == 0)
+    with pytest.raises(ddg.MeshError, match="no principal curvatures at the 16 boundary vertices 0, 1, 2"):
+        ddg.principal_curvatures(V, F, boundary="raise")
+    Vt, Ft = ddg.torus(1.0, 0.4, 32, 16)  # closed: nothing masked, boundary="raise" is fine
+    k1, k2 = ddg.principal_curvatures(Vt, Ft, boundary="raise")
+    assert not k1.mask.any()
+    e1, e2 = ddg.Torus(1.0, 0.4).principal_curvatures(Vt)
+    assert np.abs(k1 - e1).max() < 0.1 and np.abs(k2 - e2).max() < 0.1
+    # a curved open patch: the interior vertices are computed, the boundary ones masked
+    Vc, Fc = ddg.grid(8, 8)
+    Vc = np.column_stack([Vc[:, 0], Vc[:, 1], 0.2 * (Vc[:, 0] ** 2 - Vc[:, 1] ** 2)])
+    k1, k2 = ddg.principal_curvatures(Vc, Fc)
+    assert (k1.compressed() < 0).all() and (k2.compressed() > 0).all()  # a saddle
+
+
+@pytest.mark.parametrize("kwargs, text", [
+    ({"boundary": "zero"}, "boundary must be one of"),
+    ({"rtol": -1.0}, "rtol must be a finite number >= 0"),
+    ({"rtol": np.nan}, "rtol must be a finite number >= 0"),
+])
+def test_principal_curvature_arguments_are_checked(kwargs, text):
+    with pytest.raises(ValueError, match=text):
+        ddg.principal_curvatures(*ddg.icosphere(1), **kwargs)
