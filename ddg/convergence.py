@@ -61,10 +61,18 @@ def lantern_hausdorff_distance(n: int, radius: float = 1.0) -> float:
 # --------------------------------------------------------------------------------------
 
 def point_triangle_closest(P, A, B, C) -> np.ndarray:
-    """Closest point of triangle ``(A[k], B[k], C[k])`` to ``P[k]``, for every ``k``.
+    r"""Closest point of triangle ``(A[k], B[k], C[k])`` to ``P[k]``, for every ``k``.
 
     Ericson's region test (Real-Time Collision Detection, §5.1.5): the closest point lies in
     one of seven Voronoi regions of the triangle (three vertices, three edges, the face).
+    A triangle of zero area (a repeated corner, collinear corners) is a segment or a
+    point; its closest point is taken on the nearest of its three edges, and so is that of
+    a sliver with :math:`\sin\theta \le 64\varepsilon` at corner ``A`` (where the
+    region test cancels; the triangle is within rounding of its edges).
+
+    This plain NumPy version is the reference of the compiled kernel behind
+    :func:`closest_points_on_mesh` (``ddg._bvh.closest_on_triangle``, same formula, one
+    point at a time); the tests compare the two.
 
     Parameters
     ----------
@@ -89,66 +97,117 @@ def point_triangle_closest(P, A, B, C) -> np.ndarray:
         v_ab = d1 / (d1 - d3)
         w_ac = d2 / (d2 - d6)
         w_bc = (d4 - d3) / ((d4 - d3) + (d5 - d6))
-        denom = 1.0 / (va + vb + vc)
-    Q = A + ab * (vb * denom)[:, None] + ac * (vc * denom)[:, None]  # inside the face
+        denom = va + vb + vc
+        Q = A + ab * (vb / denom)[:, None] + ac * (vc / denom)[:, None]  # inside the face
     regions = [
         (d1 <= 0) & (d2 <= 0), (d3 >= 0) & (d4 <= d3), (vc <= 0) & (d1 >= 0) & (d3 <= 0),
         (d6 >= 0) & (d5 <= d6), (vb <= 0) & (d2 >= 0) & (d6 <= 0),
         (va <= 0) & ((d4 - d3) >= 0) & ((d5 - d6) >= 0),
     ]
     points = [A, B, A + ab * v_ab[:, None], C, A + ac * w_ac[:, None], B + (C - B) * w_bc[:, None]]
-    done = np.zeros(len(P), dtype=bool)
+    from ._bvh import SLIVER
+
+    degenerate = (np.cross(ab, ac) ** 2).sum(axis=1) <= SLIVER * dot(ab, ab) * dot(ac, ac)
+    done = degenerate.copy()
     for mask, pts in zip(regions, points):
         take = mask & ~done
         Q[take] = pts[take]
         done |= take
+    edges = degenerate | (~done & ~(denom > 0))  # zero area, or rounding on a sliver
+    if edges.any():
+        Q[edges] = _nearest_edge_point(P[edges], A[edges], B[edges], C[edges])
     return Q
 
 
-def closest_points_on_mesh(P, V, F, chunk: int = 65536):
-    """Exact closest points of the surface ``(V, F)`` to the points ``P``.
+def _segment_closest(P, A, B):
+    """Closest point of the segments ``[A[k], B[k]]`` (possibly points) to ``P[k]``."""
+    u = B - A
+    uu = np.einsum("ki,ki->k", u, u)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.where(uu > 0, np.einsum("ki,ki->k", P - A, u) / uu, 0.0)
+    return A + np.clip(t, 0.0, 1.0)[:, None] * u
 
-    A KD-tree over face centroids gives an upper bound :math:`d_0` (the exact distance to the
-    face of the nearest centroid); every face whose centroid lies within :math:`d_0 + r_{\\max}`
-    (:math:`r_{\\max}` the largest centroid-to-corner distance) is tested exactly.
+
+def _nearest_edge_point(P, A, B, C):
+    """Closest point to ``P[k]`` on the three edges of triangle ``k`` (first edge on ties)."""
+    Q = np.stack([_segment_closest(P, A, B), _segment_closest(P, B, C), _segment_closest(P, C, A)])
+    d = ((Q - P) ** 2).sum(axis=2)
+    return Q[d.argmin(axis=0), np.arange(len(P))]
+
+
+def _pow2_exponent(*arrays) -> int:
+    """Exponent ``e`` with ``max |x| * 2**-e`` in ``[0.5, 1)`` over all the arrays (0 when
+    all are zero). Scaling by a power of two is exact, so distances computed on the scaled
+    coordinates and scaled back are the distances of the originals, without the overflow
+    (beyond about 1e154) or underflow (below about 1e-154) of squared lengths."""
+    m = max(float(np.abs(a).max()) if a.size else 0.0 for a in arrays)
+    return int(np.frexp(m)[1]) if m > 0 else 0
+
+
+class _FaceTree:
+    """Bounding-volume hierarchy over the faces of ``(V, F)`` (validated, already scaled)."""
+
+    def __init__(self, V, F):
+        from . import _bvh
+
+        X = V[F]
+        self.V, self.F = V, F
+        self.nodes = _bvh.build(np.ascontiguousarray(X.min(axis=1)), np.ascontiguousarray(X.max(axis=1)))
+
+    def closest(self, P):
+        """Closest points, faces and distances of ``P`` (k, 3) on the surface."""
+        from . import _bvh
+        from .geometry import _run_blocks
+
+        P = np.ascontiguousarray(P, dtype=np.float64)
+        Q = np.empty_like(P)
+        face = np.empty(len(P), dtype=np.int64)
+        d2 = np.empty(len(P))
+        _run_blocks(lambda lo, hi: _bvh.closest_points(P, self.V, self.F, *self.nodes, lo, hi, Q, face, d2),
+                    len(P))
+        return Q, face, np.sqrt(d2)
+
+    def upper_bounds(self, T):
+        """For triangles ``T`` (k, 3, 3): an upper bound of the distance from every point of
+        ``T[k]`` to the surface (see ``ddg._bvh.triangle_upper_bounds``)."""
+        from . import _bvh
+        from .geometry import _run_blocks
+
+        T = np.ascontiguousarray(T, dtype=np.float64)
+        out = np.empty(len(T))
+        _run_blocks(lambda lo, hi: _bvh.triangle_upper_bounds(T, self.V, self.F, *self.nodes, lo, hi, out),
+                    len(T))
+        return np.sqrt(out)
+
+
+def closest_points_on_mesh(P, V, F):
+    r"""Exact closest points of the surface ``(V, F)`` to the points ``P``.
+
+    A bounding-volume hierarchy over the faces (``ddg._bvh``: boxes split at the median,
+    nearest child first, a subtree skipped once its box is farther than the best face
+    found) finds the nearest face of every point by branch and bound; the point–face
+    distance is that of :func:`point_triangle_closest`. Time :math:`O((m + k)\log m)` on
+    typical meshes, memory :math:`O(m + k)` for ``m`` faces and ``k`` points. Coordinates
+    are scaled by a power of two (exact) before squaring, so any finite scale works.
+
+    Parameters
+    ----------
+    P : (k, 3) array_like
+    V : (n, 3) array_like
+    F : (m, 3) int array_like or :class:`ddg.Topology`
+        Faces may be degenerate (zero area, repeated indices): they count as segments.
 
     Returns
     -------
     Q : (k, 3) float array, closest points
-    face : (k,) int array, the face each one lies on
+    face : (k,) int array, the face each one lies on (the first one on exact ties)
     dist : (k,) float array
     """
-    from scipy.spatial import cKDTree
-
     V, F, _ = _mesh(V, F)
     P = as_vertices(P)
-    X = V[F]
-    cen = X.mean(axis=1)
-    rmax = np.linalg.norm(X - cen[:, None], axis=2).max()
-    tree = cKDTree(cen)
-    Q = np.empty_like(P)
-    face = np.empty(len(P), dtype=np.int64)
-    dist = np.empty(len(P))
-    for lo in range(0, len(P), chunk):
-        p = P[lo:lo + chunk]
-        _, f0 = tree.query(p)
-        q0 = point_triangle_closest(p, X[f0, 0], X[f0, 1], X[f0, 2])
-        d0 = np.linalg.norm(q0 - p, axis=1)
-        cand = tree.query_ball_point(p, d0 + rmax + 1e-12)
-        lens = np.fromiter((len(c) for c in cand), dtype=np.int64, count=len(cand))
-        pi = np.repeat(np.arange(len(p)), lens)
-        fi = np.fromiter((f for c in cand for f in c), dtype=np.int64, count=int(lens.sum()))
-        q = point_triangle_closest(p[pi], X[fi, 0], X[fi, 1], X[fi, 2])
-        d = np.linalg.norm(q - p[pi], axis=1)
-        # minimum per point: sort by (point, distance)
-        order = np.lexsort((d, pi))
-        first = np.ones(order.size, dtype=bool)
-        first[1:] = pi[order][1:] != pi[order][:-1]
-        best = order[first]
-        Q[lo:lo + chunk] = q[best]
-        face[lo:lo + chunk] = fi[best]
-        dist[lo:lo + chunk] = d[best]
-    return Q, face, dist
+    e = _pow2_exponent(V, P)
+    Q, face, dist = _FaceTree(np.ldexp(V, -e), F).closest(np.ldexp(P, -e))
+    return np.ldexp(Q, e), face, np.ldexp(dist, e)
 
 
 def mesh_samples(V, F, per_edge: int = 0) -> np.ndarray:
@@ -173,50 +232,153 @@ def _is_mesh(x) -> bool:
     return isinstance(x, tuple) and len(x) == 2
 
 
-def _one_sided(A, B, per_edge: int) -> float:
+_MAX_ACTIVE = 1 << 21  # triangles kept at one level of the branch and bound (~150 MB)
+_MAX_LEVELS = 60
+
+
+def _directed_surface(VA, FA, tree: _FaceTree, tol: float, low: float) -> float:
+    r""":math:`\sup_{a\in A} d(a, B)`, or a value below ``low``, within ``tol``, by branch and
+    bound over the faces of A.
+
+    ``low`` is a lower bound of the Hausdorff distance known beforehand (the largest
+    vertex distance of both directions): a triangle needs no work once its upper bound
+    is within ``tol`` of it. Upper bound of a triangle ``T``:
+    :math:`\min_g \max_c d(T_c, g)` over the faces ``g`` of B (convexity of the distance
+    to one face). Triangles whose upper bound exceeds the lower bound by more than
+    ``tol`` are split in four at their edge midpoints, whose distances raise the lower
+    bound; the rest are settled.
+    """
+    X = VA[FA]
+    for _ in range(_MAX_LEVELS):
+        keep = tree.upper_bounds(X) > low + tol
+        X = X[keep]
+        if len(X) == 0:
+            return low
+        if 4 * len(X) > _MAX_ACTIVE:
+            raise ValueError(
+                f"hausdorff_distance: tol={tol:g} (scaled) leaves more than {_MAX_ACTIVE} "
+                "triangles unsettled; use a larger tol (surfaces that nearly coincide "
+                "over a large area need a tol of the order of their distance)")
+        M = 0.5 * (X[:, [0, 1, 2]] + X[:, [1, 2, 0]])  # midpoints of edges 01, 12, 20
+        low = max(low, float(tree.closest(M.reshape(-1, 3))[2].max()))
+        x0, x1, x2 = X[:, 0], X[:, 1], X[:, 2]
+        m01, m12, m20 = M[:, 0], M[:, 1], M[:, 2]
+        X = np.concatenate([np.stack(t, axis=1) for t in
+                            ((x0, m01, m20), (m01, x1, m12), (m20, m12, x2), (m01, m12, m20))])
+    raise ValueError(f"hausdorff_distance: tol={tol:g} not reached after {_MAX_LEVELS} "
+                     "subdivision levels; use a larger tol")
+
+
+def _one_sided(A, B, per_edge: int, scale_exp: int = 0) -> float:
     """sup over (samples of) A of the distance to B."""
     P = mesh_samples(*A, per_edge=per_edge) if _is_mesh(A) else as_vertices(A)
     if _is_mesh(B):
-        return float(closest_points_on_mesh(P, *B)[2].max())
+        V, F, _ = _mesh(*B)
+        return float(_FaceTree(np.ldexp(V, -scale_exp), F).closest(np.ldexp(P, -scale_exp))[2].max())
     if hasattr(B, "closest_point"):
         return float(np.linalg.norm(P - B.closest_point(P), axis=1).max())
     from scipy.spatial import cKDTree
 
-    return float(cKDTree(as_vertices(B)).query(P)[0].max())
+    Bv = np.ldexp(as_vertices(B), -scale_exp)
+    return float(cKDTree(Bv).query(np.ldexp(P, -scale_exp))[0].max())
 
 
-def hausdorff_distance(A, B, *, per_edge: int = 0, surface_samples=None) -> float:
+def hausdorff_distance(A, B, *, per_edge: int = 0, surface_samples=None, tol=None) -> float:
     r"""Hausdorff distance :math:`d_H(A, B) = \max\{\sup_{a}\inf_{b} d, \sup_{b}\inf_{a} d\}`
     (lecture 004, Def. 3.10).
+
+    What is computed, for two meshes:
+
+    * default (``tol=None``, ``per_edge=0``): :math:`\max\{\max_{a\in V_A} d(a, B),
+      \max_{b\in V_B} d(b, A)\}`, the largest *exact* distance from a **vertex** of one
+      mesh to the **surface** of the other. This is the quantity ``igl.hausdorff``
+      computes (libigl documents it as a known limitation). It is a lower bound of the
+      Hausdorff distance of the surfaces and equals it whenever the farthest point of each
+      surface from the other is a vertex (for instance when the other surface is convex
+      near it), but it misses edge–edge cases: two triangulations of one non-planar quad
+      share all vertices and get 0;
+    * ``per_edge=k``: the same with the points of the ``k``-fold subdivision of every
+      face as samples (:func:`mesh_samples`): a larger lower bound;
+    * ``tol=t > 0``: the Hausdorff distance of the two **surfaces**, to within ``t``:
+      the value ``d`` returned satisfies :math:`d \le d_H \le d + t` (up to rounding). It is
+      found by branch and bound over the triangles of each mesh: a triangle :math:`T` is
+      settled once :math:`\min_{g\in B}\max_{c} d(T_c, g)` — an upper bound of the
+      distance from every point of :math:`T` to :math:`B`, since the distance to one face
+      :math:`g` is convex — is within ``t`` of the largest distance found at a sample
+      (vertices and edge midpoints of both meshes); others are split in four. The work
+      grows where the nearest face of the other mesh changes at distances close to the
+      maximum: two surfaces that nearly coincide over a large area (different
+      triangulations of one surface) need a ``tol`` of the order of their distance, and
+      a ``ValueError`` says so when more than about two million triangles stay unsettled.
+
+    Distances *to* a mesh are always exact point–triangle distances, found with a
+    bounding-volume hierarchy (:func:`closest_points_on_mesh`): time
+    :math:`O(n\log n)` on typical meshes and memory linear in the input. Coordinates are
+    scaled by a power of two before squaring, so the result is correct at any finite
+    scale. Degenerate faces (zero area, repeated indices) count as segments.
 
     Parameters
     ----------
     A, B : ``(V, F)`` tuples, ``(k, 3)`` point arrays, or (``B`` only) an analytic surface
         with a ``closest_point`` method (:class:`ddg.Sphere`, :class:`ddg.Cylinder`, ...).
     per_edge : int
-        Sampling of meshes on the "sup" side: vertices only (0, exact for point sets and for
-        convex configurations whose farthest points are vertices) or ``k`` extra points per
-        edge of a regular subdivision of every face (see :func:`mesh_samples`). Distances
-        *to* a mesh are always exact point–triangle distances.
+        Samples on the "sup" side, see above.
     surface_samples : (s, 3) array, optional
         Points on the analytic surface ``B`` for the direction :math:`\sup_{b\in B}\inf_a`
         (required when ``B`` is a surface).
+    tol : float, optional
+        Absolute tolerance (units of length) of the surface Hausdorff distance; both ``A``
+        and ``B`` must be meshes.
 
     Returns
     -------
     float (units of length)
+
+    Examples
+    --------
+    Two triangles in parallel planes, one shifted by 0.3 in its plane and 0.4 off it:
+
+    >>> import numpy as np, ddg
+    >>> V = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]]); F = np.array([[0, 1, 2]])
+    >>> round(ddg.hausdorff_distance((V, F), (V + [0.3, 0, 0.4], F)), 12)
+    0.5
     """
     if hasattr(A, "closest_point"):
         raise ValueError("put the analytic surface second: hausdorff_distance(mesh, surface, ...)")
-    d_ab = _one_sided(A, B, per_edge)
+    if tol is not None:
+        if not (_is_mesh(A) and _is_mesh(B)):
+            raise ValueError("hausdorff_distance with tol needs two meshes (V, F)")
+        if per_edge:
+            raise ValueError("give either tol (surface distance) or per_edge (samples), not both")
+        tol = float(tol)
+        if not (np.isfinite(tol) and tol > 0):
+            raise ValueError(f"tol must be a positive finite length, got {tol}")
+        (VA, FA, _), (VB, FB, _) = _mesh(*A), _mesh(*B)
+        e = _pow2_exponent(VA, VB)
+        VA, VB = np.ldexp(VA, -e), np.ldexp(VB, -e)
+        t = float(np.ldexp(tol, -e))
+        tree_A, tree_B = _FaceTree(VA, FA), _FaceTree(VB, FB)
+        low = max(float(tree_B.closest(VA)[2].max()), float(tree_A.closest(VB)[2].max()))
+        low = _directed_surface(VA, FA, tree_B, t, low)
+        d = _directed_surface(VB, FB, tree_A, t, low)
+        return _scaled_back(d, e)
     if hasattr(B, "closest_point"):
         if surface_samples is None:
             raise ValueError("hausdorff_distance to an analytic surface needs surface_samples")
         S = as_vertices(surface_samples)
-        d_ba = _one_sided(S, A, per_edge)
-    else:
-        d_ba = _one_sided(B, A, per_edge)
-    return max(d_ab, d_ba)
+        return max(_one_sided(A, B, per_edge), _one_sided(S, A, per_edge))
+    arrays = [(_mesh(*X)[0] if _is_mesh(X) else as_vertices(X)) for X in (A, B)]
+    e = _pow2_exponent(*arrays)
+    d = max(_one_sided(A, B, per_edge, e), _one_sided(B, A, per_edge, e))
+    return _scaled_back(d, e)
+
+
+def _scaled_back(d: float, e: int) -> float:
+    with np.errstate(over="ignore"):
+        d = float(np.ldexp(d, e))
+    if not np.isfinite(d):
+        raise OverflowError("the Hausdorff distance exceeds the largest float64")
+    return d
 
 
 # --------------------------------------------------------------------------------------
