@@ -43,6 +43,7 @@ from urllib.parse import urlsplit
 PAGE_BUDGET = 2 * 1024 * 1024  # bytes transferred per page (cold cache)
 NAV_TIMEOUT_MS = 60_000
 RENDER_TIMEOUT_MS = 30_000
+DRAWER_TIMEOUT_MS = 3_000
 LOCAL_HOSTS = {"127.0.0.1", "localhost"}
 SKIP_PAGES = {"genindex.html", "search.html", "py-modindex.html"}
 SCREENSHOT_PAGE = "book/how-to-use.html"
@@ -115,6 +116,7 @@ class PageResult:
     figures: int = 0
     images: int = 0
     interactive: int = 0
+    display_math: int = 0
     requests: int = 0
     transferred: int = 0
     decoded: int = 0
@@ -191,10 +193,270 @@ def _distinct_colors(png: bytes) -> int:
     return len(img.getcolors(maxcolors=1 << 16) or ())
 
 
+# Everything the reader can open is opened before the layout is measured: folded solutions
+# (sphinx-togglebutton), hidden code inputs (<details>), so that what is checked is what a
+# reader sees after a click.
+_EXPAND_JS = """() => {
+  document.querySelectorAll('details').forEach(d => { d.open = true; });
+  document.querySelectorAll('.toggle-hidden').forEach(e => e.classList.remove('toggle-hidden'));
+  return new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));
+}"""
+
+# Layout of the page content at the current width. Returns lists of offenders (dicts with a
+# "what" and "where"), each a reason to fail:
+#   display: a display formula whose content is cut off (clipped) or scrolls inside its box
+#            ("scrolls"; allowed only at phone width and only with the visible scroll cue of
+#            _static/ddg.css: a shadow at the hidden edge, or a scrollbar that takes space),
+#   eqno:    an equation number painted over the visible part of its formula,
+#   inline:  an inline formula cut off by its container or by the edge of the screen,
+#   figures: an <img> or interactive view outside a <figure> with a non-empty <figcaption>,
+#            or an <img> whose alt text is empty or a file name,
+#   tables:  Markdown pipe tables shown as text ("| --- |") instead of an HTML <table>.
+_LAYOUT_JS = r"""() => {
+  const root = document.querySelector('article.bd-article') || document.querySelector('main')
+               || document.body;
+  const vw = document.documentElement.clientWidth;
+  const tex = new Map();
+  try {
+    for (const item of MathJax.startup.document.math) {
+      if (item.typesetRoot) tex.set(item.typesetRoot, item.math);
+    }
+  } catch (e) { /* no MathJax on this page */ }
+  const short = (s, n) => { s = (s || '').replace(/\s+/g, ' ').trim();
+                            return s.length > n ? s.slice(0, n - 1) + '…' : s; };
+  const section = (el) => {
+    let s = el.closest('section[id]');
+    while (s && /-content$/.test(s.id)) s = s.parentElement.closest('section[id]');
+    const h = s && s.querySelector('h1, h2, h3, h4');
+    return s ? '§ ' + short(h ? h.textContent.replace(/#$/, '') : s.id, 40) : '';
+  };
+  const where = (el) => {
+    const d = el.closest('div.math');
+    const eq = d && d.querySelector('.eqno');
+    const box = el.closest('.proof, .theorem, .definition, .proposition, .lemma, .exercise, '
+                           + '.solution, .admonition');
+    const t = box && box.querySelector('.admonition-title, .proof-title, p.admonition-title');
+    return [eq ? 'eq. ' + eq.textContent.replace(/[#¶]/g, '').trim() : '',
+            t ? 'in "' + short(t.textContent, 40) + '"' : '', section(el)]
+           .filter(Boolean).join(' ');
+  };
+  const src = (el) => short(tex.get(el) || el.textContent, 80);
+  const shown = (el) => { const r = el.getBoundingClientRect();
+                          return r.width > 0 && r.height > 0 &&
+                                 getComputedStyle(el).visibility !== 'hidden'; };
+  // the part of the screen where el's content can be seen: the viewport cut by every
+  // ancestor (and el itself) whose overflow is not visible
+  const window_of = (el) => {
+    let left = 0, right = vw; const clips = [];
+    for (let a = el; a && a !== document.documentElement; a = a.parentElement) {
+      const s = getComputedStyle(a);
+      if (s.overflowX === 'visible') continue;
+      const r = a.getBoundingClientRect();
+      const l = r.left + a.clientLeft, rr = l + a.clientWidth;
+      clips.push({el: a, left: l, right: rr, scroll: /auto|scroll/.test(s.overflowX)
+                  && a.scrollWidth > a.clientWidth + 1});
+      left = Math.max(left, l); right = Math.min(right, rr);
+    }
+    return {left, right, clips};
+  };
+  const cue = (el) => {
+    const s = getComputedStyle(el);
+    const shadow = /gradient/.test(s.backgroundImage) && /local/.test(s.backgroundAttachment);
+    const bar = el.offsetHeight - el.clientHeight - el.clientTop * 2 >= 2;
+    return shadow || bar;
+  };
+  const out = {display: [], eqno: [], inline: [], figures: [], tables: [], n_display: 0};
+  for (const c of root.querySelectorAll('mjx-container[display="true"]')) {
+    if (!shown(c)) continue;
+    out.n_display += 1;
+    const m = c.querySelector('mjx-math') || c;
+    const r = m.getBoundingClientRect();
+    const w = window_of(c);
+    const hidden = Math.max(0, w.left - r.left) + Math.max(0, r.right - w.right);
+    if (hidden > 1) {
+      // reachable by scrolling when the innermost clip that cuts it is a scroll box and no
+      // outer clip cuts that box
+      const cutting = w.clips.filter(k => k.left > r.left + 1 || k.right < r.right - 1);
+      const inner = cutting[0];
+      const outerOk = inner && cutting.slice(1).every(k => k.left <= inner.left + 1
+                                                         && k.right >= inner.right - 1);
+      const kind = inner && inner.scroll && outerOk ? (cue(inner.el) ? 'scrolls-cued'
+                                                                    : 'scrolls') : 'clipped';
+      out.display.push({kind, width: Math.round(r.width), box: Math.round(w.right - w.left),
+                        where: where(c), tex: src(c)});
+    }
+    const d = c.closest('div.math');
+    const eq = d && d.querySelector('span.eqno');
+    if (eq && shown(eq)) {
+      const e = eq.getBoundingClientRect();
+      const vl = Math.max(r.left, w.left), vr = Math.min(r.right, w.right);
+      const dx = Math.min(e.right, vr) - Math.max(e.left, vl);
+      const dy = Math.min(e.bottom, r.bottom) - Math.max(e.top, r.top);
+      if (dx > 1 && dy > 1) out.eqno.push({where: where(c), tex: src(c)});
+      if (e.right > vw + 1 || e.left < -1) out.eqno.push({where: where(c) + ' (off screen)',
+                                                           tex: src(c)});
+    }
+  }
+  for (const c of root.querySelectorAll('mjx-container:not([display="true"])')) {
+    if (!shown(c) || c.closest('mjx-container[display="true"]')) continue;
+    const r = c.getBoundingClientRect();
+    const w = window_of(c);
+    const hidden = Math.max(0, w.left - r.left) + Math.max(0, r.right - w.right);
+    if (hidden <= 1) continue;
+    // inside a table (or output) that scrolls as a whole: that box is the one to judge
+    const cutting = w.clips.filter(k => k.left > r.left + 1 || k.right < r.right - 1);
+    if (cutting.length && cutting[0].scroll && c.closest('table, .cell_output')) continue;
+    out.inline.push({width: Math.round(r.width), hidden: Math.round(hidden),
+                     where: where(c), tex: src(c)});
+  }
+  const path_like = /(^|[\/\\])[^\s\/\\]+\.(png|jpe?g|gif|svg|webp)$|^[0-9a-f]{16,}|^_images\//i;
+  for (const el of root.querySelectorAll('img, div.ddg-interactive')) {
+    if (el.closest('div.ddg-interactive') && el.tagName === 'IMG') continue;  // plotly's own
+    const fig = el.closest('figure');
+    const cap = fig && fig.querySelector('figcaption');
+    const capText = cap ? cap.textContent.replace(/\s+/g, ' ').trim() : '';
+    const name = el.tagName === 'IMG' ? 'image ' + short((el.getAttribute('src') || '')
+                                                         .split('/').pop(), 28)
+                                      : 'interactive view';
+    const problems = [];
+    if (!fig) problems.push('not in a <figure>');
+    else if (!capText.replace(/^(Fig(ure)?\.?\s*[\d.]+[:.]?)\s*/i, '')) problems.push('no caption');
+    if (el.tagName === 'IMG') {
+      const alt = (el.getAttribute('alt') || '').trim();
+      if (!alt) problems.push('empty alt text');
+      else if (path_like.test(alt) || alt === el.getAttribute('src')) problems.push(`alt text is a file name ("${short(alt, 30)}")`);
+    }
+    if (problems.length) out.figures.push({what: name + ': ' + problems.join(', '),
+                                           where: section(el)});
+  }
+  const clone = root.cloneNode(true);
+  clone.querySelectorAll('.cell_input, script, style, mjx-container, textarea').forEach(e => e.remove());
+  clone.querySelectorAll('div[class*="highlight-"], pre').forEach(e => {
+    if (!e.closest('.cell_output')) e.remove(); });
+  const text = clone.innerText || clone.textContent || '';
+  const rule = /^\s*\|?(\s*:?-{3,}:?\s*\|)+\s*(:?-{3,}:?\s*)?$/;
+  const lines = text.split('\n');
+  lines.forEach((line, i) => {
+    if (rule.test(line)) out.tables.push({what: short((lines[i - 1] || '') + ' / ' + line, 80)});
+  });
+  return out;
+}"""
+
+
+DESKTOP = {"width": 1280, "height": 900}
+PHONE = {"width": 390, "height": 844}  # a common phone, in CSS pixels
+
+# After a tap on the toggle, the drawer is open when links of its navigation are visible,
+# inside the screen and on top (not covered by a backdrop or another layer).
+_DRAWER_OPEN_JS = """(sel) => {
+  const vw = document.documentElement.clientWidth, vh = window.innerHeight;
+  const ok = Array.from(document.querySelectorAll(sel)).filter(a => {
+    const r = a.getBoundingClientRect();
+    if (r.width < 1 || r.height < 1 || r.left < 0 || r.right > vw + 1 || r.top < 0
+        || r.top > vh) return false;
+    const hit = document.elementFromPoint(r.left + Math.min(r.width / 2, 20), r.top + r.height / 2);
+    return hit && (hit === a || a.contains(hit));
+  });
+  return ok.length;
+}"""
+
+DRAWERS = [
+    # (what, toggle button, links that must become visible, needed on every page)
+    ("navigation drawer (☰)", ".primary-toggle", "nav.bd-links a.reference", True),
+    ('"On this page" sidebar', ".secondary-toggle", ".bd-toc-nav a, nav.page-toc a", False),
+]
+
+
+def _visible_toggle(page, selector):
+    loc = page.locator(selector)
+    for k in range(loc.count()):
+        if loc.nth(k).is_visible():
+            return loc.nth(k)
+    return None
+
+
+def check_drawers(page) -> list[str]:
+    """Tap each toggle at phone width; fail when its drawer does not open (or close)."""
+    failures = []
+    for what, toggle, links, required in DRAWERS:
+        has_links = page.evaluate("(s) => document.querySelectorAll(s).length", links)
+        button = _visible_toggle(page, toggle)
+        if button is None:
+            if required or has_links:
+                failures.append(f"{what}: no visible button ({toggle})")
+            continue
+        if not has_links:
+            continue  # e.g. no section headings: nothing to show
+        button.tap()
+        try:
+            page.wait_for_function(f"() => ({_DRAWER_OPEN_JS})({links!r}) > 0",
+                                   timeout=DRAWER_TIMEOUT_MS)
+        except Exception:
+            failures.append(f"{what}: a tap on {toggle} does not open it")
+            continue
+        page.keyboard.press("Escape")
+        try:
+            page.wait_for_function(f"() => ({_DRAWER_OPEN_JS})({links!r}) === 0",
+                                   timeout=DRAWER_TIMEOUT_MS)
+        except Exception:
+            failures.append(f"{what}: Escape does not close it")
+    return failures
+
+
+def layout_failures(page, width: int) -> tuple[list[str], int]:
+    """Measure math, figures and tables at the current width; return (failures, n_display)."""
+    page.evaluate(_EXPAND_JS)
+    lay = page.evaluate(_LAYOUT_JS)
+    tag = f"[{width} px]"
+    out = []
+    for d in lay["display"]:
+        if d["kind"] == "scrolls-cued" and width < DESKTOP["width"]:
+            continue  # a long formula on a phone may scroll when the cue shows it does
+        how = {"clipped": "is cut off",
+               "scrolls": "scrolls without a visible cue",
+               "scrolls-cued": "scrolls (wider than the column)"}[d["kind"]]
+        out.append(f"{tag} display math {how}: {d['width']} px in a {d['box']} px box "
+                   f"{d['where']}: {d['tex']}")
+    for d in lay["eqno"]:
+        out.append(f"{tag} equation number over its formula {d['where']}: {d['tex']}")
+    for d in lay["inline"]:
+        out.append(f"{tag} inline math cut off ({d['hidden']} of {d['width']} px hidden) "
+                   f"{d['where']}: {d['tex']}")
+    if width == DESKTOP["width"]:  # independent of the width: reported once
+        for d in lay["figures"]:
+            out.append(f"figure without caption/alt: {d['what']} {d['where']}")
+        for d in lay["tables"]:
+            out.append(f"table shown as pipe text, not a <table>: {d['what']}")
+    return out, lay["n_display"]
+
+
+def check_phone(browser, base_url: str, rel: str, screenshot: Path | None) -> list[str]:
+    """The page at phone width: the drawers open, and no formula is cut off."""
+    context = browser.new_context(viewport=PHONE, is_mobile=True, has_touch=True,
+                                  device_scale_factor=2, service_workers="block")
+    context.route("**/*", lambda r: r.continue_() if urlsplit(r.request.url).hostname
+                  in LOCAL_HOSTS else r.abort("blockedbyclient"))
+    page = context.new_page()
+    failures: list[str] = []
+    page.on("pageerror", lambda err: failures.append(f"[390 px] JavaScript error: {err}"))
+    try:
+        page.goto(f"{base_url}/{rel}", wait_until="load", timeout=NAV_TIMEOUT_MS)
+        page.evaluate(_WAIT_MATHJAX_JS)
+        failures += [f"[390 px] {f}" for f in check_drawers(page)]
+        lay, _ = layout_failures(page, PHONE["width"])
+        failures += lay
+        if screenshot is not None:
+            screenshot.parent.mkdir(parents=True, exist_ok=True)
+            page.screenshot(path=str(screenshot))
+    except Exception as err:
+        failures.append(f"[390 px] {type(err).__name__}: {str(err).splitlines()[0]}")
+    context.close()
+    return list(dict.fromkeys(failures))
+
+
 def check_page(browser, base_url: str, rel: str, screenshot: Path | None) -> PageResult:
     res = PageResult(rel)
-    context = browser.new_context(viewport={"width": 1280, "height": 900},
-                                  service_workers="block")
+    context = browser.new_context(viewport=DESKTOP, service_workers="block")
     blocked: list[str] = []
     requests = []
 
@@ -278,6 +540,9 @@ def check_page(browser, base_url: str, rel: str, screenshot: Path | None) -> Pag
             page.set_viewport_size({"width": 1280, "height": min(int(height), 12000)})
             page.wait_for_timeout(300)
             page.screenshot(path=str(screenshot))
+            page.set_viewport_size(DESKTOP)
+        layout, res.display_math = layout_failures(page, DESKTOP["width"])
+        res.failures += layout
     except Exception as err:  # a timeout or a crash is a failure of this page
         res.failures.append(f"{type(err).__name__}: {str(err).splitlines()[0]}")
     res.seconds = time.monotonic() - t0
@@ -308,7 +573,21 @@ def check_page(browser, base_url: str, rel: str, screenshot: Path | None) -> Pag
 
 
 def main(argv: list[str]) -> int:
-    root = Path(argv[1] if len(argv) > 1 else "_build/html").resolve()
+    args = argv[1:]
+    report_path = None
+    if "--report" in args:
+        k = args.index("--report")
+        if k + 1 >= len(args):
+            print("usage: check_book.py [_build/html] [--report FILE] [--only PAGE]")
+            return 2
+        report_path = Path(args[k + 1])
+        del args[k:k + 2]
+    only = None
+    if "--only" in args:
+        k = args.index("--only")
+        only = args[k + 1] if k + 1 < len(args) else ""
+        del args[k:k + 2]
+    root = Path(args[0] if args else "_build/html").resolve()
     if not (root / "index.html").exists():
         print(f"browser check: no built book in {root} (run scripts/build-book)")
         return 1
@@ -319,7 +598,9 @@ def main(argv: list[str]) -> int:
 
     pages = book_pages(root)
     problems: list[str] = []
-    for rel in toc_pages():
+    if only is not None:  # one page (or those whose path contains the text): for authors
+        pages = [p for p in pages if only in p]
+    for rel in toc_pages() if only is None else []:
         if rel not in pages:
             problems.append(f"toc entry without a page: {rel}")
 
@@ -329,6 +610,12 @@ def main(argv: list[str]) -> int:
     base_url = f"http://127.0.0.1:{server.server_address[1]}"
     shots = Path("_build/browser")
     results: list[PageResult] = []
+    lines: list[str] = []
+
+    def say(line: str) -> None:
+        print(line, flush=True)
+        lines.append(line)
+
     t0 = time.monotonic()
     try:
         with sync_playwright() as p:
@@ -336,29 +623,38 @@ def main(argv: list[str]) -> int:
                                         headless=True)
             try:
                 for rel in pages:
-                    shot = shots / (Path(rel).stem + ".png") if rel == SCREENSHOT_PAGE else None
+                    stem = Path(rel).stem
+                    shot = shots / (stem + ".png") if rel == SCREENSHOT_PAGE else None
                     r = check_page(browser, base_url, rel, shot)
+                    phone_shot = shots / (stem + "-phone.png") if shot else None
+                    r.failures += check_phone(browser, base_url, rel, phone_shot)
                     results.append(r)
                     status = "ok  " if not r.failures else "FAIL"
-                    print(f"{status} {rel:40s} math={r.math:<4d} figures={r.figures:<3d} "
-                          f"interactive={r.interactive:<2d} requests={r.requests:<3d} "
-                          f"transferred={r.transferred / 1024:7.0f} KiB "
-                          f"(decoded {r.decoded / 1024:6.0f} KiB) {r.seconds:5.1f}s",
-                          flush=True)
+                    say(f"{status} {rel:40s} math={r.math:<4d} figures={r.figures:<3d} "
+                        f"interactive={r.interactive:<2d} requests={r.requests:<3d} "
+                        f"transferred={r.transferred / 1024:7.0f} KiB "
+                        f"(decoded {r.decoded / 1024:6.0f} KiB) {r.seconds:5.1f}s")
                     for f in r.failures:
-                        print(f"       - {f}", flush=True)
+                        say(f"       - {f}")
             finally:
                 browser.close()
     finally:
         server.shutdown()
     for msg in problems:
-        print(f"FAIL {msg}")
+        say(f"FAIL {msg}")
     n_fail = sum(len(r.failures) for r in results) + len(problems)
-    if (shots / (Path(SCREENSHOT_PAGE).stem + ".png")).exists():
-        print(f"screenshot: {shots / (Path(SCREENSHOT_PAGE).stem + '.png')}")
-    print(f"browser check: {len(results)} pages, {sum(r.figures for r in results)} figures, "
-          f"{sum(r.interactive for r in results)} interactive views, {n_fail} failures "
-          f"({time.monotonic() - t0:.0f} s)")
+    for name in (Path(SCREENSHOT_PAGE).stem + ".png", Path(SCREENSHOT_PAGE).stem + "-phone.png"):
+        if (shots / name).exists():
+            say(f"screenshot: {shots / name}")
+    say("offenders per page: " + (", ".join(f"{r.path} {len(r.failures)}"
+                                            for r in results if r.failures) or "none"))
+    say(f"browser check: {len(results)} pages, {sum(r.figures for r in results)} figures, "
+        f"{sum(r.interactive for r in results)} interactive views, "
+        f"{sum(r.display_math for r in results)} display formulas, widths "
+        f"{DESKTOP['width']} and {PHONE['width']} px, {n_fail} failures "
+        f"({time.monotonic() - t0:.0f} s)")
+    if report_path is not None:
+        report_path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     if not results:
         print("browser check: no pages found")
         return 1
