@@ -387,13 +387,16 @@ def _scaled_back(d: float, e: int) -> float:
 
 def normal_deviation(V, F, surface):
     r"""Angle between every face normal and the surface normal at the closest point of the
-    face's centroid, radians, ``(m,)``. ``max`` and area-weighted ``mean`` measure normal
-    convergence (Def. 3.11: :math:`\lVert N_n\circ\Phi_n - n\rVert_\infty \to 0`)."""
+    face's centroid, radians in :math:`[0, \pi]`, ``(m,)``: :math:`\operatorname{atan2}(\lVert N\times
+    n\rVert, N\cdot n)`, accurate at small angles too. ``max`` and area-weighted ``mean``
+    measure normal convergence (Def. 3.11: :math:`\lVert N_n\circ\Phi_n - n\rVert_\infty \to 0`)."""
     V, F, _ = _mesh(V, F)
     N = face_normals(V, F)
     c = V[F].mean(axis=1)
     n = surface.normal(surface.closest_point(c))
-    return np.arccos(np.clip(np.einsum("fi,fi->f", N, n), -1.0, 1.0))
+    # atan2(|N x n|, N . n): every digit at every angle; arccos of the dot product loses
+    # them near 0 and pi, where its slope is infinite (cos(1e-9) rounds to 1)
+    return np.arctan2(np.linalg.norm(np.cross(N, n), axis=1), np.einsum("fi,fi->f", N, n))
 
 
 def _tangent_basis(n):

@@ -97,6 +97,26 @@ def test_normal_deviation_follows_the_lantern_regimes():
     assert min(dev_sq) > 0.5  # radians: bounded away from zero
 
 
+class _Plane:
+    """The plane z = 0 with normal e_z, as an analytic surface."""
+
+    def closest_point(self, P):
+        return np.asarray(P, float) * [1, 1, 0]
+
+    def normal(self, P):
+        return np.tile([0.0, 0, 1], (len(P), 1))
+
+
+@pytest.mark.parametrize("theta", [1e-9, 1e-12, 3e-5, 0.7])
+def test_normal_deviation_keeps_its_digits_at_small_angles(theta):
+    # a triangle tilted by theta about the x axis: its normal (0, -tan theta, 1) / |.|
+    V = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, np.tan(theta)]])
+    F = np.array([[0, 1, 2], [0, 2, 1]])  # and the same with the opposite orientation
+    dev = cv.normal_deviation(V, F, _Plane())
+    assert dev[0] == pytest.approx(theta, rel=1e-13)  # arccos(clip(cos)) gave 0 at 1e-9
+    assert dev[1] == pytest.approx(np.pi - theta, abs=1e-15)
+
+
 @pytest.mark.parametrize("surface, mesh", [
     (ddg.Sphere(), lambda: ddg.icosphere(2)),
     (ddg.Torus(1, 0.4), lambda: ddg.torus(1, 0.4, 24, 12, diagonal="random", seed=2)),
