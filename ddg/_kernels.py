@@ -46,6 +46,17 @@ def index_bounds(idx):
 
 
 @_jit
+def finite_max_abs(x):
+    """``(max |x_t|, all finite)`` of a 1-D float array in one branch-free pass."""
+    m = 0.0
+    nonfinite = 0.0
+    for t in range(x.shape[0]):
+        m = max(m, abs(x[t]))
+        nonfinite += x[t] - x[t]  # 0 for finite numbers, NaN for NaN and +-inf
+    return m, nonfinite == 0.0
+
+
+@_jit
 def _edges_and_cross(V, F, f):
     """Edges ``a = x_j - x_i``, ``b = x_k - x_i`` of face ``f = (i, j, k)`` and ``a x b``."""
     i, j, k = F[f, 0], F[f, 1], F[f, 2]

@@ -17,8 +17,8 @@ from __future__ import annotations
 import numpy as np
 
 from .errors import MeshError
-from .geometry import _mesh, corner_angles, vertex_areas, vertex_normals
-from .mesh import Topology, _listing, as_vertices
+from .geometry import _mesh, _mesh_scaled, corner_angles, vertex_areas, vertex_normals
+from .mesh import Topology, _listing, _unscale
 from .operators import cotan_laplacian
 
 __all__ = [
@@ -160,7 +160,9 @@ def gaussian_curvature(V, F, mass: str = "mixed") -> np.ndarray:
     -------
     K : (n,) float array (1/length²); at boundary vertices see :func:`angle_defect`.
     """
-    return angle_defect(V, F) / _positive_areas(V, F, mass)
+    V, F, topo, e = _mesh_scaled(V, F)
+    F = topo if topo is not None else F
+    return _unscale(angle_defect(V, F) / _positive_areas(V, F, mass), -2, e, "the Gaussian curvature")
 
 
 # --------------------------------------------------------------------------------------
@@ -186,11 +188,13 @@ def mean_curvature_normal(V, F, mass: str = "mixed", integrated: bool = False) -
         Points along the outward normal where the surface is convex (sphere: :math:`Hn = n/r`).
         At boundary vertices it also contains the boundary's pull (not a curvature).
     """
-    Hn = cotan_laplacian(V, F) @ as_vertices(V, F.n_vertices if isinstance(F, Topology) else None)
+    V, Fa, topo, e = _mesh_scaled(V, F)
+    F = topo if topo is not None else Fa
+    Hn = cotan_laplacian(V, F) @ V
     Hn *= -0.5
     if integrated:
-        return Hn
-    return Hn / _positive_areas(V, F, mass)[:, None]
+        return _unscale(Hn, 1, e, "the integrated mean curvature normal")
+    return _unscale(Hn / _positive_areas(V, F, mass)[:, None], -1, e, "the mean curvature normal")
 
 
 def mean_curvature(V, F, mass: str = "mixed") -> np.ndarray:
@@ -200,7 +204,12 @@ def mean_curvature(V, F, mass: str = "mixed") -> np.ndarray:
     Lecture 003 defines :math:`H(v_i) = \tfrac12\lVert\Delta_S x_i\rVert` (unsigned); the sign
     makes convex regions positive with outward normals. Units 1/length, shape ``(n,)``.
     """
-    V, F, topo = _mesh(V, F, need_topology=True)
+    V, F, topo, e = _mesh_scaled(V, F, need_topology=True)
+    return _unscale(_signed_mean_curvature(V, topo, mass), -1, e, "the mean curvature")
+
+
+def _signed_mean_curvature(V, topo, mass):
+    """:func:`mean_curvature` of checked (rescaled) positions."""
     Hn = mean_curvature_normal(V, topo, mass)
     N = vertex_normals(V, topo, "angle")
     s = np.sign(np.einsum("vi,vi->v", Hn, N))
@@ -261,13 +270,13 @@ def principal_curvatures(V, F, mass: str = "mixed", clip: bool = False, *,
     if not (isinstance(rtol, (int, float, np.integer, np.floating))
             and not isinstance(rtol, (bool, np.bool_)) and 0 <= rtol < np.inf):
         raise ValueError(f"rtol must be a finite number >= 0, got {rtol!r}")
-    V, F, topo = _mesh(V, F, need_topology=True)
+    V, F, topo, e = _mesh_scaled(V, F, need_topology=True)
     on_boundary = topo.is_boundary_vertex
     if boundary == "raise" and on_boundary.any():
         raise MeshError(f"no principal curvatures at the {int(on_boundary.sum())} boundary vertices "
                         f"{_listing(np.flatnonzero(on_boundary))} (their angle defect is not a "
                         "curvature); boundary='mask' returns them masked")
-    H = mean_curvature(V, topo, mass)
+    H = _signed_mean_curvature(V, topo, mass)
     A = _positive_areas(V, topo, mass)
     K = angle_defect(V, topo) / A
     disc = H * H - K
@@ -282,5 +291,7 @@ def principal_curvatures(V, F, mass: str = "mixed", clip: bool = False, *,
     kmin, kmax = H - r, H + r
     kmin[on_boundary] = np.nan
     kmax[on_boundary] = np.nan
+    kmin = _unscale(kmin, -1, e, "the principal curvatures")
+    kmax = _unscale(kmax, -1, e, "the principal curvatures")
     mask = on_boundary.copy()
     return np.ma.masked_array(kmin, mask=mask), np.ma.masked_array(kmax, mask=mask.copy())

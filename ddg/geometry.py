@@ -31,7 +31,7 @@ import numpy as np
 
 from . import _kernels
 from .errors import MeshError
-from .mesh import Topology, _listing, as_faces, as_vertices
+from .mesh import Topology, _listing, _scaled_vertices, _unscale, as_faces, as_vertices
 
 __all__ = [
     "corner_angles",
@@ -68,6 +68,23 @@ def _mesh(V, F, need_topology: bool = False):
 
 
 _THREADS: int | None = None  # DDG_NUM_THREADS, read once at the first parallel call
+
+
+def _mesh_scaled(V, F, need_topology: bool = False):
+    """:func:`_mesh` with ``V`` rescaled by an exact power of two: ``(V / 2**e, F, topo, e)``.
+
+    ``e`` is 0 for all but extreme coordinates (beyond about 1e+-38, see
+    :func:`ddg.mesh._vertices_and_exponent`), where the products of coordinate
+    differences the formulas form would overflow or underflow. A quantity computed from
+    the returned positions is turned back with :func:`ddg.mesh._unscale`.
+    """
+    if isinstance(F, Topology):
+        V, e = _scaled_vertices(V, F.n_vertices)
+        return V, F.F, F, e
+    V, e = _scaled_vertices(V)
+    F = as_faces(F, V.shape[0])
+    topo = Topology(F, V.shape[0]) if need_topology else None
+    return V, F, topo, e
 
 
 def _threads() -> int:
@@ -219,13 +236,14 @@ def face_areas(V, F) -> np.ndarray:
     >>> ddg.face_areas(V, [[0, 1, 2]])
     array([0.5])
     """
-    V, F, _ = _mesh(V, F)
-    return _scaled_areas(V, F, 0.5)
+    V, F, _, e = _mesh_scaled(V, F)
+    return _unscale(_scaled_areas(V, F, 0.5), 2, e, "the face areas")
 
 
 def surface_area(V, F) -> float:
     """Total area ``sum_f A_f`` of the mesh (length²)."""
-    return float(face_areas(V, F).sum())
+    V, F, _, e = _mesh_scaled(V, F)
+    return float(_unscale(np.array([_scaled_areas(V, F, 0.5).sum()]), 2, e, "the surface area")[0])
 
 
 def _zero_area_error(dbl, what: str):
@@ -260,7 +278,7 @@ def face_normals(V, F) -> np.ndarray:
     >>> ddg.face_normals(V, [[0, 1, 2]])
     array([[0., 0., 1.]])
     """
-    V, F, _ = _mesh(V, F)
+    V, F, _, _ = _mesh_scaled(V, F)
     q = _face_quantities(V, F, cross=True, unit=True)
     if not (q["dbl"] > 0).all():
         raise _zero_area_error(q["dbl"], "the face normal")
@@ -276,9 +294,9 @@ def face_edge_vectors(V, F) -> np.ndarray:
         ``E[f, c] = x[F[f, (c+2)%3]] - x[F[f, (c+1)%3]]``: the halfedge opposite corner
         ``c``, counter-clockwise, so ``E[f].sum(axis=0) == 0``.
     """
-    V, F, _ = _mesh(V, F)
+    V, F, _, e = _mesh_scaled(V, F)
     X = V[F]
-    return X[:, [2, 0, 1]] - X[:, [1, 2, 0]]
+    return _unscale(X[:, [2, 0, 1]] - X[:, [1, 2, 0]], 1, e, "the edge vectors")
 
 
 def face_edge_lengths(V, F) -> np.ndarray:
@@ -287,16 +305,17 @@ def face_edge_lengths(V, F) -> np.ndarray:
     The intrinsic description of the mesh: every quantity of the chapter "Normals and
     local averaging" except normals can be computed from these lengths alone.
     """
+    V, F, _, e = _mesh_scaled(V, F)
     E = face_edge_vectors(V, F)
-    return np.sqrt(np.einsum("fci,fci->fc", E, E))
+    return _unscale(np.sqrt(np.einsum("fci,fci->fc", E, E)), 1, e, "the edge lengths")
 
 
 def edge_lengths(V, F) -> np.ndarray:
     """Length of every unique edge, in the order of ``Topology.edges``, shape ``(n_e,)``."""
-    V, _, topo = _mesh(V, F, need_topology=True)
+    V, _, topo, s = _mesh_scaled(V, F, need_topology=True)
     e = topo.edges
     d = V[e[:, 1]] - V[e[:, 0]]
-    return np.sqrt(np.einsum("ei,ei->e", d, d))
+    return _unscale(np.sqrt(np.einsum("ei,ei->e", d, d)), 1, s, "the edge lengths")
 
 
 def corner_angles(V, F) -> np.ndarray:
@@ -316,7 +335,7 @@ def corner_angles(V, F) -> np.ndarray:
     >>> np.degrees(ddg.corner_angles(V, [[0, 1, 2]])).round(6)
     array([[90., 45., 45.]])
     """
-    V, F, _ = _mesh(V, F)
+    V, F, _, _ = _mesh_scaled(V, F)
     q = _face_quantities(V, F, dots=True)
     # |a x b| is twice the face area at each of the three corners
     return np.arctan2(q["dbl"][:, None], q["dots"])
@@ -334,7 +353,7 @@ def corner_cotangents(V, F) -> np.ndarray:
     MeshError
         On zero-area faces (named), where the cotangent is infinite.
     """
-    V, F, _ = _mesh(V, F)
+    V, F, _, _ = _mesh_scaled(V, F)
     q = _face_quantities(V, F, dots=True)
     if not (q["dbl"] > 0).all():
         raise _zero_area_error(q["dbl"], "the corner cotangent")
@@ -376,7 +395,7 @@ def vertex_normals(V, F, weighting: str = "angle") -> np.ndarray:
     """
     if weighting not in _WEIGHTINGS:
         raise ValueError(f"weighting must be one of {_WEIGHTINGS}, got {weighting!r}")
-    V, F, _ = _mesh(V, F)
+    V, F, _, _ = _mesh_scaled(V, F)
     out = _vertex_normal_sums(V, F, _WEIGHTINGS.index(weighting))
     if _kernels.normalize_rows(out):
         bad = np.flatnonzero(~(np.abs(out).sum(axis=1) > 0))
@@ -448,7 +467,7 @@ def dihedral_angles(V, F, signed: bool = False) -> np.ndarray:
     >>> np.degrees(ddg.dihedral_angles(V, F, signed=True)).round(4)  # convex: all positive
     array([109.4712, 109.4712, 109.4712, 109.4712, 109.4712, 109.4712])
     """
-    V, F, topo = _mesh(V, F, need_topology=True)
+    V, F, topo, _ = _mesh_scaled(V, F, need_topology=True)
     N = face_normals(V, topo)
     ef = topo.edge_faces
     inner = topo.interior_edges
@@ -509,11 +528,12 @@ def vertex_areas(V, F, kind: str = "mixed") -> np.ndarray:
     """
     if kind not in _AREA_KINDS:
         raise ValueError(f"kind must be one of {_AREA_KINDS}, got {kind!r}")
-    V, F, _ = _mesh(V, F)
+    V, F, _, e = _mesh_scaled(V, F)
     n = V.shape[0]
+    what = f"the {kind} vertex areas"
     if kind == "barycentric":
         A = _scaled_areas(V, F, 1.0 / 6.0)  # a third of each face area
-        return np.bincount(F.reshape(-1), weights=np.repeat(A, 3), minlength=n)
+        return _unscale(np.bincount(F.reshape(-1), weights=np.repeat(A, 3), minlength=n), 2, e, what)
     q = _face_quantities(V, F, dots=True, sqlen=True)
     dbl, dot, l2 = q["dbl"], q["dots"], q["sqlen"]
     if not (dbl > 0).all():
@@ -528,4 +548,4 @@ def vertex_areas(V, F, kind: str = "mixed") -> np.ndarray:
         if obtuse_face.any():
             qa = 0.125 * dbl[obtuse_face, None]  # A_T / 4
             vor[obtuse_face] = np.where(obtuse_corner[obtuse_face], 2.0 * qa, qa)
-    return _scatter_corners(F, vor, n)
+    return _unscale(_scatter_corners(F, vor, n), 2, e, what)

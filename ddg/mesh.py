@@ -56,6 +56,74 @@ def _listing(items) -> str:
     return shown + (f" and {more} more" if more > 0 else "")
 
 
+# Coordinates whose largest magnitude lies outside [2**-_SAFE_EXP, 2**_SAFE_EXP] are
+# rescaled by a power of two before products of coordinate differences are formed: the
+# squared cross products (fourth powers of lengths) then neither overflow nor underflow.
+_SAFE_EXP = 128
+
+
+def _vertices_and_exponent(V, n_vertices: int | None = None):
+    """:func:`as_vertices` and the power of two ``e`` to divide ``V`` by (0: none needed).
+
+    ``e`` is nonzero only when the largest coordinate magnitude is outside
+    ``[2**-128, 2**128]`` (about 3e-39 .. 3e38); then ``V / 2**e`` has its largest magnitude
+    in ``[0.5, 1)``. Multiplying by a power of two is exact, so a quantity computed from
+    ``V / 2**e`` is the quantity of ``V`` times ``2**(-p e)`` for its power ``p`` of length.
+    """
+    V = np.asarray(V)
+    if V.ndim != 2 or V.shape[1] != 3:
+        raise MeshError(f"V must have shape (n, 3), got {V.shape}")
+    if not (np.issubdtype(V.dtype, np.floating) or np.issubdtype(V.dtype, np.integer)):
+        raise MeshError(f"V must hold real numbers, got dtype {V.dtype}")
+    V = np.ascontiguousarray(V, dtype=np.float64)
+    if n_vertices is not None and V.shape[0] != n_vertices:
+        raise MeshError(f"V has {V.shape[0]} rows but the mesh has {n_vertices} vertices")
+    if V.size == 0:
+        return V, 0
+    amax, finite = _kernels.finite_max_abs(V.reshape(-1))
+    if not finite:
+        bad = np.flatnonzero(~np.isfinite(V).all(axis=1))
+        raise MeshError(f"V has NaN or infinite coordinates at vertices {_listing(bad)}")
+    e = 0
+    if amax > 0:
+        k = int(np.frexp(amax)[1])  # amax = m 2**k, 0.5 <= m < 1
+        if not -_SAFE_EXP <= k <= _SAFE_EXP:
+            e = k
+    return V, e
+
+
+def _scaled_vertices(V, n_vertices: int | None = None):
+    """``(V / 2**e, e)``: checked positions rescaled into the safe range (see above)."""
+    V, e = _vertices_and_exponent(V, n_vertices)
+    return (np.ldexp(V, -e) if e else V), e
+
+
+def _unscale(x, power: int, e: int, what: str):
+    """``x * 2**(power * e)``, exactly; a quantity that is not representable is an error.
+
+    ``x`` is an array (or a sparse matrix, scaled in its data) computed from ``V / 2**e``;
+    ``power`` is its power of length (2 for areas, -1 for curvatures, 0 for angles).
+    """
+    if e == 0 or power == 0:
+        return x
+    data = x.data if hasattr(x, "tocsr") else x
+    with np.errstate(over="ignore", under="ignore"):
+        y = np.ldexp(data, power * e)
+    tiny = np.finfo(np.float64).tiny
+    over = ~np.isfinite(y) & np.isfinite(data)
+    under = (np.abs(y) < tiny) & (data != 0)
+    if over.any() or under.any():
+        kind = "above the largest" if over.any() else "below the smallest normal"
+        raise MeshError(
+            f"{what} of this mesh (coordinates up to 2**{e}, about 1e{e * np.log10(2):.0f}) "
+            f"would be {kind} float64 number: it scales like length**{power}; rescale the mesh")
+    if hasattr(x, "tocsr"):
+        x = x.copy()
+        x.data = y
+        return x
+    return y
+
+
 def as_vertices(V, n_vertices: int | None = None) -> np.ndarray:
     """Check vertex positions and return them as a float64 ``(n, 3)`` array.
 
@@ -77,19 +145,7 @@ def as_vertices(V, n_vertices: int | None = None) -> np.ndarray:
         If ``V`` is not a real ``(n, 3)`` array, has the wrong number of rows, or holds
         NaN or infinite coordinates (the message names the vertices).
     """
-    V = np.asarray(V)
-    if V.ndim != 2 or V.shape[1] != 3:
-        raise MeshError(f"V must have shape (n, 3), got {V.shape}")
-    if not (np.issubdtype(V.dtype, np.floating) or np.issubdtype(V.dtype, np.integer)):
-        raise MeshError(f"V must hold real numbers, got dtype {V.dtype}")
-    V = np.ascontiguousarray(V, dtype=np.float64)
-    if n_vertices is not None and V.shape[0] != n_vertices:
-        raise MeshError(f"V has {V.shape[0]} rows but the mesh has {n_vertices} vertices")
-    finite = np.isfinite(V)
-    if not finite.all():
-        bad = np.flatnonzero(~finite.all(axis=1))
-        raise MeshError(f"V has NaN or infinite coordinates at vertices {_listing(bad)}")
-    return V
+    return _vertices_and_exponent(V, n_vertices)[0]
 
 
 def as_faces(F, n_vertices: int | None = None) -> np.ndarray:
@@ -345,6 +401,12 @@ def inspect_mesh(V, F, *, area_rtol: float = 1e-14) -> MeshReport:
     out["unreferenced_vertices"] = np.flatnonzero(~used)
     repeated = (F[:, 0] == F[:, 1]) | (F[:, 1] == F[:, 2]) | (F[:, 2] == F[:, 0])
     out["repeated_index_faces"] = np.flatnonzero(repeated)
+    # the zero-area test is scale-invariant: rescale extreme coordinates (exactly)
+    finite_rows = np.isfinite(V).all(axis=1)
+    amax = float(np.abs(V[finite_rows]).max()) if finite_rows.any() else 0.0
+    k = int(np.frexp(amax)[1]) if amax > 0 else 0
+    if not -_SAFE_EXP <= k <= _SAFE_EXP:
+        V = np.ldexp(V, -k)
     with np.errstate(invalid="ignore", over="ignore"):
         e1 = V[F[:, 1]] - V[F[:, 0]]
         e2 = V[F[:, 2]] - V[F[:, 0]]

@@ -25,8 +25,8 @@ import scipy.sparse.linalg as spla
 
 from . import _kernels
 from .errors import MeshError
-from .geometry import _face_quantities, _mesh, _scaled_areas, _zero_area_error, vertex_areas
-from .mesh import Topology, _group_halfedges, _listing, as_faces, as_vertices
+from .geometry import _face_quantities, _mesh, _mesh_scaled, _scaled_areas, _zero_area_error, vertex_areas
+from .mesh import Topology, _group_halfedges, _listing, _scaled_vertices, _unscale, as_faces, as_vertices
 
 __all__ = [
     "ImplicitDiffusion",
@@ -128,12 +128,13 @@ def _pattern(topo: Topology) -> _Pattern:
 
 
 def _edges_of(V, F):
-    """``(V, F, edges, halfedge->edge, pattern)`` for a face array or a Topology."""
+    """``(V / 2**e, F, edges, halfedge->edge, pattern, topo, e)`` for a face array or a
+    Topology (``V`` rescaled as by :func:`ddg.geometry._mesh_scaled`)."""
     if isinstance(F, Topology):
         topo = F
-        V = as_vertices(V, topo.n_vertices)
-        return V, topo.F, topo.edges, topo.halfedge_edge, _pattern(topo), topo
-    V = as_vertices(V)
+        V, e = _scaled_vertices(V, topo.n_vertices)
+        return V, topo.F, topo.edges, topo.halfedge_edge, _pattern(topo), topo, e
+    V, e = _scaled_vertices(V)
     F = as_faces(F, V.shape[0])
     n = V.shape[0]
     origin, tip, order, he_edge, starts, counts = _group_halfedges(F, n)
@@ -141,7 +142,7 @@ def _edges_of(V, F):
     edges = np.empty((starts.size, 2), dtype=np.int64)
     np.minimum(origin[first], tip[first], out=edges[:, 0])
     np.maximum(origin[first], tip[first], out=edges[:, 1])
-    return V, F, edges, he_edge, _Pattern(edges, n), None
+    return V, F, edges, he_edge, _Pattern(edges, n), None, e
 
 
 # --------------------------------------------------------------------------------------
@@ -171,7 +172,7 @@ def cotan_weights(V, F) -> np.ndarray:
         In the order of ``Topology(F).edges``; a boundary edge has its one cotangent, halved.
         Negative where :math:`\alpha_{ij} + \beta_{ij} > \pi` (the edge is not Delaunay).
     """
-    V, F, edges, he_edge, _, _ = _edges_of(V, F)
+    V, F, edges, he_edge, _, _, _ = _edges_of(V, F)
     cot = _cot_from_quantities(_face_quantities(V, F, dots=True), "the cotan weight")
     return 0.5 * np.bincount(he_edge, weights=cot.reshape(-1), minlength=len(edges))
 
@@ -208,11 +209,11 @@ def cotan_laplacian(V, F) -> sp.csr_matrix:
     True
     """
     if isinstance(F, Topology):  # the cached pattern: one scatter per assembly
-        V, F, edges, he_edge, pat, _ = _edges_of(V, F)
+        V, F, edges, he_edge, pat, _, _ = _edges_of(V, F)
         cot = _cot_from_quantities(_face_quantities(V, F, dots=True), "the cotan Laplacian")
         w = 0.5 * np.bincount(he_edge, weights=cot.reshape(-1), minlength=len(edges))
         return pat.assemble(w)
-    V, F, _ = _mesh(V, F)
+    V, F, _, _ = _mesh_scaled(V, F)
     n = V.shape[0]
     cot = _cot_from_quantities(_face_quantities(V, F, dots=True), "the cotan Laplacian")
     if 6 * F.shape[0] + n >= 2**31:  # pragma: no cover - int32 indices would overflow
@@ -259,6 +260,7 @@ def cotan_laplacian_intrinsic(l, F) -> sp.csr_matrix:
         raise ValueError(f"l must have shape ({topo.n_faces}, 3), got {l.shape}")
     if not np.isfinite(l).all() or (l <= 0).any():
         raise MeshError("edge lengths must be positive and finite")
+    l = np.ldexp(l, -int(np.frexp(l.max())[1]))  # exact; the cotangents are scale-invariant
     s = l.sum(axis=1)
     bad = np.flatnonzero((2 * l.max(axis=1) >= s))
     if bad.size:
@@ -323,12 +325,12 @@ def uniform_laplacian(F, normalized: bool = True, n_vertices: int | None = None)
 
 def distance_weights(V, F) -> np.ndarray:
     r"""Distance weights :math:`w_{ij} = 1/\lVert x_j - x_i\rVert^2` (lecture 000), per edge."""
-    V, F, topo = _mesh(V, F, need_topology=True)
+    V, F, topo, e = _mesh_scaled(V, F, need_topology=True)
     d = V[topo.edges[:, 1]] - V[topo.edges[:, 0]]
     l2 = np.einsum("ei,ei->e", d, d)
     if not (l2 > 0).all():
         raise MeshError(f"zero-length edges {_listing(topo.edges[l2 == 0])}")
-    return 1.0 / l2
+    return _unscale(1.0 / l2, -2, e, "the distance weights")
 
 
 def mean_value_weights(V, F) -> sp.csr_matrix:
@@ -343,7 +345,7 @@ def mean_value_weights(V, F) -> sp.csr_matrix:
     W : (n, n) csr_matrix
         Zero diagonal. Normalize with :func:`averaging_operator`.
     """
-    V, F, topo = _mesh(V, F, need_topology=True)
+    V, F, topo, e = _mesh_scaled(V, F, need_topology=True)
     q = _face_quantities(V, F, dots=True, sqlen=True)
     theta = np.arctan2(q["dbl"][:, None], q["dots"])
     if not (q["dbl"] > 0).all():
@@ -361,7 +363,8 @@ def mean_value_weights(V, F) -> sp.csr_matrix:
     rows, cols, vals = np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)
     length = np.linalg.norm(V[rows] - V[cols], axis=1)
     n = len(V)
-    return sp.csr_matrix((vals / length, (rows, cols)), shape=(n, n))
+    return _unscale(sp.csr_matrix((vals / length, (rows, cols)), shape=(n, n)), -1, e,
+                    "the mean-value weights")
 
 
 def averaging_operator(W) -> sp.csr_matrix:
@@ -420,7 +423,7 @@ def crouzeix_raviart_laplacian(V, F):
         :math:`\int\varphi_E\varphi_{E'} = \delta_{EE'}\,(A_T + A_{T'})/3`: the CR basis is
         orthogonal on every triangle, so this mass matrix is exact, not lumped.
     """
-    V, F, topo = _mesh(V, F, need_topology=True)
+    V, F, topo, e = _mesh_scaled(V, F, need_topology=True)
     q = _face_quantities(V, F, dots=True)
     cot = _cot_from_quantities(q, "the Crouzeix-Raviart Laplacian")
     E = topo.face_edges  # E[f, c]: edge opposite corner c
@@ -436,7 +439,7 @@ def crouzeix_raviart_laplacian(V, F):
     L = (L - sp.diags(np.asarray(L.sum(axis=1)).ravel())).tocsr()
     A = 0.5 * q["dbl"]
     m = np.bincount(E.reshape(-1), weights=np.repeat(A / 3.0, 3), minlength=ne)
-    return L, sp.diags(m).tocsr()
+    return L, _unscale(sp.diags(m).tocsr(), 2, e, "the Crouzeix-Raviart mass")
 
 
 # --------------------------------------------------------------------------------------
@@ -470,11 +473,11 @@ def mass_matrix(V, F, kind: str = "mixed"):
         raise ValueError(f"kind must be one of {_MASS_KINDS}, got {kind!r}")
     if kind != "full":
         return sp.diags(vertex_areas(V, F, kind)).tocsr()
-    V, F, edges, he_edge, pat, _ = _edges_of(V, F)
+    V, F, edges, he_edge, pat, _, e = _edges_of(V, F)
     A = _scaled_areas(V, F, 0.5)
     w = np.bincount(he_edge, weights=np.repeat(A / 12.0, 3), minlength=len(edges))
     d = np.bincount(F.reshape(-1), weights=np.repeat(A / 6.0, 3), minlength=len(V))
-    return pat.assemble(w, d)
+    return _unscale(pat.assemble(w, d), 2, e, "the full mass matrix")
 
 
 def _lumped(V, F, mass, n: int):
@@ -533,13 +536,18 @@ def laplace_beltrami(V, F, f, mass: str = "mixed"):
     """
     f = np.asarray(f, dtype=float)
     L = cotan_laplacian(V, F)
-    if f.shape[0] != L.shape[0]:
-        raise ValueError(f"f has {f.shape[0]} rows, the mesh {L.shape[0]} vertices")
-    m = _lumped(V, F, mass, L.shape[0])
+    if f.ndim not in (1, 2) or f.shape[0] != L.shape[0]:
+        raise ValueError(f"f must have shape ({L.shape[0]},) or ({L.shape[0]}, k), got {f.shape}")
+    if isinstance(mass, str):  # computed from rescaled positions: exact at any scale
+        Vs, _, _, e = _mesh_scaled(V, F)
+        m = _lumped(Vs, F, mass, L.shape[0])
+    else:
+        m, e = _lumped(V, F, mass, L.shape[0]), 0
     if not (m > 0).all():
-        raise MeshError(f"non-positive {mass} vertex areas at vertices {_listing(np.flatnonzero(m <= 0))}")
+        raise MeshError(f"non-positive {mass if isinstance(mass, str) else 'lumped'} vertex areas "
+                        f"at vertices {_listing(np.flatnonzero(~(m > 0)))}")
     Lf = L @ f
-    return Lf / (m[:, None] if Lf.ndim == 2 else m)
+    return _unscale(Lf / (m[:, None] if Lf.ndim == 2 else m), -2, e, "the Laplace-Beltrami values")
 
 
 # --------------------------------------------------------------------------------------
@@ -563,9 +571,9 @@ def barycentric_coordinates(V, F, faces, points) -> np.ndarray:
     -------
     lam : (k, 3) float array, rows sum to 1
     """
-    V, F, _ = _mesh(V, F)
+    V, F, _, e = _mesh_scaled(V, F)
     faces = np.asarray(faces, dtype=np.int64).reshape(-1)
-    P = np.asarray(points, dtype=float).reshape(-1, 3)
+    P = np.ldexp(np.asarray(points, dtype=float).reshape(-1, 3), -e)  # as V: exact
     if len(P) != len(faces):
         raise ValueError("faces and points must have the same length")
     if faces.size and (faces.min() < 0 or faces.max() >= len(F)):
@@ -630,7 +638,12 @@ def hat_function_gradients(V, F) -> np.ndarray:
     grad : (m, 3, 3) float array
         ``grad[f, c]`` is :math:`\nabla B_{F[f, c]}` on face ``f`` (units 1/length).
     """
-    V, F, _ = _mesh(V, F)
+    V, F, _, e = _mesh_scaled(V, F)
+    return _unscale(_hat_gradients(V, F), -1, e, "the hat-function gradients")
+
+
+def _hat_gradients(V, F):
+    """:func:`hat_function_gradients` of checked (rescaled) positions."""
     X = V[F]
     n = np.cross(X[:, 1] - X[:, 0], X[:, 2] - X[:, 0])  # 2A n_T
     dbl2 = np.einsum("fi,fi->f", n, n)  # (2A)^2
@@ -651,11 +664,16 @@ def face_gradient(V, F, f) -> np.ndarray:
     -------
     g : (m, 3) float array (units of ``f`` per length), tangent to each face.
     """
-    V, F, _ = _mesh(V, F)
+    V, F, _, e = _mesh_scaled(V, F)
     f = np.asarray(f, dtype=float)
     if f.shape != (len(V),):
         raise ValueError(f"f must have shape ({len(V)},), got {f.shape}")
-    gB = hat_function_gradients(V, F)
+    return _unscale(_face_gradient(V, F, f), -1, e, "the gradient")
+
+
+def _face_gradient(V, F, f):
+    """:func:`face_gradient` of checked (rescaled) positions."""
+    gB = _hat_gradients(V, F)
     fi = f[F]
     return (fi[:, 1] - fi[:, 0])[:, None] * gB[:, 1] + (fi[:, 2] - fi[:, 0])[:, None] * gB[:, 2]
 
@@ -667,8 +685,13 @@ def gradient_operator(V, F) -> sp.csr_matrix:
     ``(G @ u).reshape(3, m).T == face_gradient(V, F, u)``. With the face-area matrix
     :math:`M_F = \operatorname{diag}(A, A, A)`, :math:`L_w = -G^\top M_F G`.
     """
-    V, F, _ = _mesh(V, F)
-    gB = hat_function_gradients(V, F)
+    V, F, _, e = _mesh_scaled(V, F)
+    return _unscale(_gradient_operator(V, F), -1, e, "the gradient operator")
+
+
+def _gradient_operator(V, F):
+    """:func:`gradient_operator` of checked (rescaled) positions."""
+    gB = _hat_gradients(V, F)
     m, n = len(F), len(V)
     rows = (np.arange(3)[:, None, None] * m + np.arange(m)[None, :, None]).repeat(3, axis=2)
     cols = np.broadcast_to(F[None, :, :], (3, m, 3))
@@ -683,40 +706,44 @@ def divergence_operator(V, F) -> sp.csr_matrix:
     divergence at every vertex (weak form: :math:`\int_M \nabla\varphi_i\cdot X` with a sign),
     and :math:`D G = L_w`.
     """
-    V, F, _ = _mesh(V, F)
-    G = gradient_operator(V, F)
+    V, F, _, e = _mesh_scaled(V, F)
+    G = _gradient_operator(V, F)
     A = _scaled_areas(V, F, 0.5)
-    return (-(G.T @ sp.diags(np.tile(A, 3)))).tocsr()
+    return _unscale((-(G.T @ sp.diags(np.tile(A, 3)))).tocsr(), 1, e, "the divergence operator")
 
 
 def edge_gradient(V, F, f) -> np.ndarray:
     r"""Directional derivative along every edge: :math:`(f_j - f_i)/\lVert x_j - x_i\rVert`
     for ``Topology.edges`` ``(i, j)`` (lecture 000's finite difference), shape ``(n_e,)``."""
-    V, F, topo = _mesh(V, F, need_topology=True)
+    V, F, topo, e = _mesh_scaled(V, F, need_topology=True)
     f = np.asarray(f, dtype=float)
     if f.shape != (len(V),):
         raise ValueError(f"f must have shape ({len(V)},), got {f.shape}")
     i, j = topo.edges[:, 0], topo.edges[:, 1]
-    return (f[j] - f[i]) / np.linalg.norm(V[j] - V[i], axis=1)
+    return _unscale((f[j] - f[i]) / np.linalg.norm(V[j] - V[i], axis=1), -1, e, "the edge gradient")
 
 
 def vertex_gradient(V, F, f) -> np.ndarray:
     r"""Area-weighted average of the face gradients around every vertex, shape ``(n, 3)``:
     :math:`\nabla f(v) = \sum_{T\ni v} A_T\nabla f|_T / \sum_{T\ni v} A_T`."""
-    V, F, _ = _mesh(V, F)
+    V, F, _, e = _mesh_scaled(V, F)
     g = face_gradient(V, F, f)
     A = _scaled_areas(V, F, 0.5)
     n = len(V)
     idx = F.reshape(-1)
     out = np.stack([np.bincount(idx, weights=np.repeat(A * g[:, d], 3), minlength=n) for d in range(3)], 1)
-    return out / np.bincount(idx, weights=np.repeat(A, 3), minlength=n)[:, None]
+    return _unscale(out / np.bincount(idx, weights=np.repeat(A, 3), minlength=n)[:, None], -1, e,
+                    "the vertex gradient")
 
 
 def dirichlet_energy(V, F, f) -> float:
     r"""Dirichlet energy :math:`E(f) = \tfrac12\int_M\lVert\nabla f\rVert^2 dA = -\tfrac12 f^\top L_w f`."""
+    V, F, _, _ = _mesh_scaled(V, F)  # the energy is scale-invariant
     f = np.asarray(f, dtype=float)
-    g = face_gradient(V, F, f)
-    A = _scaled_areas(*_mesh(V, F)[:2], 0.5)
+    if f.shape != (len(V),):
+        raise ValueError(f"f must have shape ({len(V)},), got {f.shape}")
+    g = _face_gradient(V, F, f)
+    A = _scaled_areas(V, F, 0.5)
     return 0.5 * float(np.sum(A * np.einsum("fi,fi->f", g, g)))
 
 
@@ -918,16 +945,19 @@ def implicit_curvature_flow(V, F, t: float, steps: int = 1, *, mass: str = "bary
     X : (n, 3) float array, the positions after ``steps`` steps.
     """
     steps = _count("steps", steps)
-    V, F, topo = _mesh(V, F, need_topology=True)
+    V, F, topo, e = _mesh_scaled(V, F, need_topology=True)
     t = float(t)
     if not (t > 0 and np.isfinite(t)):
         raise ValueError(f"time step must be positive and finite, got {t}")
+    t_s = float(np.ldexp(t, -2 * e))  # the flow of V / 2**e for the time t / 4**e: exact
+    if e and not (t_s > 0 and np.isfinite(t_s)):
+        raise ValueError(f"time step {t} is not representable at the mesh's scale (2**{e})")
     X = V.copy()
     for _ in range(steps):
         L = cotan_laplacian(X, topo)
         M = mass_matrix(X, topo, mass).tocsr()
-        X = _Factor(M - t * L, solver).solve(M @ X)
-    return X
+        X = _Factor(M - t_s * L, solver).solve(M @ X)
+    return _unscale(X, 1, e, "the flowed positions")
 
 
 # --------------------------------------------------------------------------------------
