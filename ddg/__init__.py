@@ -107,7 +107,7 @@ from .geometry import (
     vertex_areas,
     vertex_normals,
 )
-from .io import LoadReport, load_mesh, merge_duplicate_vertices, save_mesh
+from .io import LoadReport, load_mesh, merge_duplicate_vertices, remove_unreferenced_vertices, save_mesh
 from .mesh import MeshReport, Topology, inspect_mesh, validate_mesh
 from .shapes import (
     Cylinder,
@@ -252,6 +252,7 @@ __all__ = [
     "polygon_area",
     "principal_curvatures",
     "principal_curvatures_from_tensors",
+    "remove_unreferenced_vertices",
     "save_mesh",
     "schwarz_lantern",
     "smooth",
