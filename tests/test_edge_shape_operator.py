@@ -175,3 +175,17 @@ def test_errors():
     Vf = np.array([[0.0, 0, 0], [1, 0, 0], [0.5, 1, 0], [0.5, 1, 1e-17]])
     with pytest.raises(ddg.MeshError, match="fold"):
         ddg.edge_shape_operators(Vf, np.array([[0, 1, 2], [1, 0, 3]]))
+
+
+@pytest.mark.parametrize("name", ["torus", "genus-2", "open cylinder", "height field"])
+def test_triangle_operator_is_the_average_of_the_edge_operators(name):
+    # (dc-triangle-from-edges): S_f = 1/(2 a_f) sum_{E in f} |E| H_E t_E t_E^T, t_E = n_f x E/|E|
+    V, F = meshes()[name]
+    topo = ddg.Topology(F)
+    H_E = np.trace(ddg.edge_shape_operators(V, F), axis1=1, axis2=2)
+    l = ddg.edge_lengths(V, F)
+    fe = topo.face_edges
+    t = np.cross(ddg.face_normals(V, F)[:, None, :], ddg.face_edge_vectors(V, F))
+    t /= np.linalg.norm(t, axis=2, keepdims=True)
+    S = np.einsum("fk,fki,fkj->fij", l[fe] * H_E[fe], t, t) / (2 * ddg.face_areas(V, F))[:, None, None]
+    np.testing.assert_allclose(S, cm.triangle_shape_operators(V, F, frame="ambient"), atol=1e-12)
