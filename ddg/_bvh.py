@@ -218,19 +218,33 @@ def closest_points(P, V, F, node_lo, node_hi, child, start, end, order, lo, hi, 
 
 
 @_jit
-def triangle_upper_bounds(T, V, F, node_lo, node_hi, child, start, end, order, lo, hi, out):
+def triangle_upper_bounds(T, hint, V, F, node_lo, node_hi, child, start, end, order, lo, hi, out):
     """Triangles ``lo:hi`` of ``T`` (k, 3, 3): ``out = min_g max_c |T_c - g|^2`` over the
     faces ``g`` of the mesh, where ``|x - g|`` is the distance from ``x`` to face ``g``.
 
     Since the distance to one triangle is a convex function, its largest value on
     triangle ``T`` is at a corner, so ``sqrt(out)`` bounds the distance to the mesh from
     every point of ``T`` from above. A subtree is skipped when its box is farther than
-    the best bound from any corner.
+    the best bound from any corner. The faces ``hint[i]`` (the nearest faces of the
+    corners, or -1) are tried first, so the search starts from a close bound.
     """
     stack = np.empty(STACK, dtype=np.int64)
     stack_d2 = np.empty(STACK)
     for i in range(lo, hi):
         best = np.inf
+        for h in range(hint.shape[1]):
+            f = hint[i, h]
+            if f < 0:
+                continue
+            a, b, cc = F[f, 0], F[f, 1], F[f, 2]
+            g = 0.0
+            for k in range(3):
+                px, py, pz = T[i, k, 0], T[i, k, 1], T[i, k, 2]
+                sx, sy, sz = closest_on_triangle(px, py, pz, V[a, 0], V[a, 1], V[a, 2],
+                                                 V[b, 0], V[b, 1], V[b, 2],
+                                                 V[cc, 0], V[cc, 1], V[cc, 2])
+                g = max(g, (sx - px) ** 2 + (sy - py) ** 2 + (sz - pz) ** 2)
+            best = min(best, g)
         stack[0], stack_d2[0] = 0, 0.0
         sp = 1
         while sp > 0:

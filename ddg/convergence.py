@@ -167,16 +167,18 @@ class _FaceTree:
                     len(P))
         return Q, face, np.sqrt(d2)
 
-    def upper_bounds(self, T):
+    def upper_bounds(self, T, hint):
         """For triangles ``T`` (k, 3, 3): an upper bound of the distance from every point of
-        ``T[k]`` to the surface (see ``ddg._bvh.triangle_upper_bounds``)."""
+        ``T[k]`` to the surface (see ``ddg._bvh.triangle_upper_bounds``); ``hint`` (k, 3)
+        are faces to try first (the nearest faces of the corners)."""
         from . import _bvh
         from .geometry import _run_blocks
 
         T = np.ascontiguousarray(T, dtype=np.float64)
+        hint = np.ascontiguousarray(hint, dtype=np.int64)
         out = np.empty(len(T))
-        _run_blocks(lambda lo, hi: _bvh.triangle_upper_bounds(T, self.V, self.F, *self.nodes, lo, hi, out),
-                    len(T))
+        _run_blocks(lambda lo, hi: _bvh.triangle_upper_bounds(T, hint, self.V, self.F, *self.nodes,
+                                                              lo, hi, out), len(T))
         return np.sqrt(out)
 
 
@@ -249,9 +251,10 @@ def _directed_surface(VA, FA, tree: _FaceTree, tol: float, low: float) -> float:
     bound; the rest are settled.
     """
     X = VA[FA]
+    H = tree.closest(VA)[1][FA]  # nearest faces of the corners: where the bounds start
     for _ in range(_MAX_LEVELS):
-        keep = tree.upper_bounds(X) > low + tol
-        X = X[keep]
+        keep = tree.upper_bounds(X, H) > low + tol
+        X, H = X[keep], H[keep]
         if len(X) == 0:
             return low
         if 4 * len(X) > _MAX_ACTIVE:
@@ -260,11 +263,17 @@ def _directed_surface(VA, FA, tree: _FaceTree, tol: float, low: float) -> float:
                 "triangles unsettled; use a larger tol (surfaces that nearly coincide "
                 "over a large area need a tol of the order of their distance)")
         M = 0.5 * (X[:, [0, 1, 2]] + X[:, [1, 2, 0]])  # midpoints of edges 01, 12, 20
-        low = max(low, float(tree.closest(M.reshape(-1, 3))[2].max()))
+        _, hm, dm = tree.closest(M.reshape(-1, 3))
+        low = max(low, float(dm.max()))
+        hm = hm.reshape(-1, 3)
         x0, x1, x2 = X[:, 0], X[:, 1], X[:, 2]
         m01, m12, m20 = M[:, 0], M[:, 1], M[:, 2]
         X = np.concatenate([np.stack(t, axis=1) for t in
                             ((x0, m01, m20), (m01, x1, m12), (m20, m12, x2), (m01, m12, m20))])
+        h0, h1, h2 = H[:, 0], H[:, 1], H[:, 2]
+        g01, g12, g20 = hm[:, 0], hm[:, 1], hm[:, 2]
+        H = np.concatenate([np.stack(t, axis=1) for t in
+                            ((h0, g01, g20), (g01, h1, g12), (g20, g12, h2), (g01, g12, g20))])
     raise ValueError(f"hausdorff_distance: tol={tol:g} not reached after {_MAX_LEVELS} "
                      "subdivision levels; use a larger tol")
 
