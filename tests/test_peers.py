@@ -308,3 +308,21 @@ def test_loop_agrees_with_gpytoolbox(name, V, F):
 def test_cotan_matrix_agrees_with_igl(name, V, F, genus):
     diff = ddg.cotan_laplacian(V, F) - igl.cotmatrix(V, F)
     assert abs(diff).max() < 1e-13
+
+
+# --------------------------------------------------------------------------------------
+# angle defect
+# --------------------------------------------------------------------------------------
+
+# gpytoolbox test/test_angle_defect.py, test_uniform_grid: the angle defect of a regular
+# square grid is 0. gpytoolbox sets it to 0 at boundary vertices by convention; ddg's angle
+# defect there is 2 pi minus the angle sum (not a curvature, see its docstring), so the
+# assertion is made at the interior vertices, and at the boundary through ddg's geodesic
+# curvature pi - (angle sum), which is 0 except at the four corners (pi / 2)
+def test_gpytoolbox_angle_defect_uniform_grid():
+    V, F = ddg.grid(40, 40)
+    inner = ~ddg.Topology(F).is_boundary_vertex
+    assert np.isclose(ddg.angle_defect(V, F)[inner], 0.0).all()
+    kg = ddg.boundary_geodesic_curvature(V, F)
+    corner = np.isin(np.arange(len(V)), [0, 40, 41 * 40, 41 * 41 - 1])
+    assert np.isclose(kg[~inner & ~corner], 0.0).all() and np.isclose(kg[corner], np.pi / 2).all()
