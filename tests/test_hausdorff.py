@@ -204,3 +204,27 @@ def test_hausdorff_errors():
     with pytest.raises(OverflowError, match="largest float64"):
         far = np.array([[1.0, 1, 1], [1, 1, 0.9], [1, 0.9, 1]]) * 1.5e308
         ddg.hausdorff_distance((far, A[1]), (-far, A[1]))
+
+
+def test_triangle_upper_bound_kernel_matches_brute_force():
+    # the bound of the surface distance: min over faces g of max over corners of d(corner, g),
+    # compiled tree search against every face with the NumPy reference
+    V, F = ddg.torus(1, 0.4, 12, 6, diagonal="random", seed=4)
+    rng = np.random.default_rng(2)
+    T = rng.uniform(-1.5, 1.5, (40, 1, 3)) + 0.2 * rng.normal(size=(40, 3, 3))
+    tree = cv._FaceTree(V, F)
+    got = tree.upper_bounds(T, np.full((40, 3), -1))
+    hinted = tree.upper_bounds(T, rng.integers(0, len(F), (40, 3)))
+    X = V[F]
+    want = np.empty(40)
+    for k in range(40):
+        d = [np.linalg.norm(cv.point_triangle_closest(np.repeat(T[k, c][None], len(F), 0),
+                                                      X[:, 0], X[:, 1], X[:, 2]) - T[k, c], axis=1)
+             for c in range(3)]
+        want[k] = np.max(d, axis=0).min()
+    assert np.abs(got - want).max() < 1e-14 and np.abs(hinted - want).max() < 1e-14
+    # and it bounds the distance of every point of the triangle
+    lam = rng.dirichlet(np.ones(3), 50)
+    for k in range(0, 40, 8):
+        P = lam @ T[k]
+        assert (ddg.closest_points_on_mesh(P, V, F)[2] <= got[k] + 1e-14).all()
