@@ -375,8 +375,13 @@ def hausdorff_distance(A, B, *, per_edge: int = 0, surface_samples=None, tol=Non
         if surface_samples is None:
             raise ValueError("hausdorff_distance to an analytic surface needs surface_samples")
         S = as_vertices(surface_samples)
+        if len(S) == 0 or (not _is_mesh(A) and len(as_vertices(A)) == 0):
+            raise ValueError("hausdorff_distance: no points to measure from")
         return max(_one_sided(A, B, per_edge), _one_sided(S, A, per_edge))
     arrays = [(_mesh(*X)[0] if _is_mesh(X) else as_vertices(X)) for X in (A, B)]
+    for name, X in zip("AB", arrays):
+        if len(X) == 0:
+            raise ValueError(f"hausdorff_distance: {name} holds no points")
     e = _pow2_exponent(*arrays)
     d = max(_one_sided(A, B, per_edge, e), _one_sided(B, A, per_edge, e))
     return _scaled_back(d, e)

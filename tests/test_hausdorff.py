@@ -201,6 +201,10 @@ def test_hausdorff_errors():
         ddg.hausdorff_distance((np.full((3, 3), np.inf), A[1]), B)
     with pytest.raises(ddg.MeshError, match="out of range"):
         ddg.hausdorff_distance((A[0], [[0, 1, 3]]), B)
+    with pytest.raises(ValueError, match="B holds no points"):
+        ddg.hausdorff_distance(A, np.zeros((0, 3)))
+    with pytest.raises(ValueError, match="no points to measure from"):
+        ddg.hausdorff_distance(A, ddg.Sphere(), surface_samples=np.zeros((0, 3)))
     with pytest.raises(OverflowError, match="largest float64"):
         far = np.array([[1.0, 1, 1], [1, 1, 0.9], [1, 0.9, 1]]) * 1.5e308
         ddg.hausdorff_distance((far, A[1]), (-far, A[1]))
