@@ -2,9 +2,10 @@ r"""Distances between meshes and surfaces and the quantities of convergence theo
 (chapter "Convergence of discrete geometry", lecture 004 §3.3).
 
 * exact point–triangle distances (Ericson's region test) and point-to-mesh distances
-  accelerated with a :class:`scipy.spatial.cKDTree` over face centroids;
+  found with a compiled bounding-volume hierarchy over the faces (``ddg._bvh``);
 * the Hausdorff distance (Def. 3.10) between meshes, point sets, and a mesh and an
-  analytic surface (any object with ``closest_point``, e.g. :class:`ddg.Sphere`);
+  analytic surface (any object with ``closest_point``, e.g. :class:`ddg.Sphere`): from
+  vertices (libigl's ``hausdorff``), from samples, or between the surfaces to a tolerance;
 * normal deviation between a mesh and a surface;
 * for a mesh that is a normal graph over a smooth surface (Def. 3.7): the metric distortion
   tensor :math:`A` (Def. 3.8) and the factors :math:`P, Q` of the geometric splitting
