@@ -290,3 +290,110 @@ def cotan_csr(F, cot, n):
             indices[o + t] = cols[s + t]
             data[o + t] = vals[s + t]
     return indptr, indices, data
+
+
+@_jit
+def _find(keys, lo, hi, x):
+    """Position of ``x`` in ``keys[lo:hi]`` (a linear scan), or -1."""
+    for p in range(lo, hi):
+        if keys[p] == x:
+            return p
+    return -1
+
+
+@_jit
+def connectivity_defect(F, n, tip, org):
+    """0 if ``F`` (indices in range) is an oriented manifold mesh using all ``n`` vertices.
+
+    Otherwise the first defect found: 1 a face with a repeated index, 2 an edge traversed
+    twice in the same direction (more than two faces, or two with opposite orientations),
+    3 a vertex whose faces form more than one fan, 4 an unreferenced vertex: the
+    conditions :class:`ddg.Topology` checks, in one pass over the corners grouped by
+    vertex. At vertex ``v`` every face contributes its outgoing halfedge ``v -> t`` and its
+    incoming one ``o -> v``; the next face of the fan is the one whose ``o`` is this ``t``.
+    ``tip`` and ``org`` are scratch arrays of ``3 m`` integers (int32 when ``n < 2**31``).
+    """
+    m = F.shape[0]
+    ptr = np.zeros(n + 1, dtype=np.int64)
+    for f in range(m):
+        a, b, c = F[f, 0], F[f, 1], F[f, 2]
+        if a == b or b == c or c == a:
+            return 1
+        ptr[a + 1] += 1
+        ptr[b + 1] += 1
+        ptr[c + 1] += 1
+    for v in range(n):
+        if ptr[v + 1] == 0:
+            return 4
+        ptr[v + 1] += ptr[v]
+    fill = ptr[:n].copy()
+    for f in range(m):
+        a, b, c = F[f, 0], F[f, 1], F[f, 2]
+        p = fill[a]
+        fill[a] = p + 1
+        tip[p] = b
+        org[p] = c
+        p = fill[b]
+        fill[b] = p + 1
+        tip[p] = c
+        org[p] = a
+        p = fill[c]
+        fill[c] = p + 1
+        tip[p] = a
+        org[p] = b
+    for v in range(n):
+        s, e = ptr[v], ptr[v + 1]
+        d = e - s
+        if d > 24:  # high valence: sort instead of scanning
+            ts = np.sort(tip[s:e])
+            os_ = np.argsort(org[s:e])
+            ok = org[s:e][os_]
+            for p in range(1, d):
+                if ts[p] == ts[p - 1] or ok[p] == ok[p - 1]:
+                    return 2
+            starts = 0
+            start = s
+            for p in range(s, e):
+                q = np.searchsorted(ts, org[p])
+                if q == d or ts[q] != org[p]:
+                    starts += 1
+                    start = p
+            if starts > 1:
+                return 3
+            count = 1
+            cur = start
+            while count <= d:
+                q = np.searchsorted(ok, tip[cur])
+                if q == d or ok[q] != tip[cur]:
+                    break
+                cur = s + os_[q]
+                if cur == start:
+                    break
+                count += 1
+            if count != d:
+                return 3
+            continue
+        for p in range(s + 1, e):
+            tp, op = tip[p], org[p]
+            for q in range(s, p):
+                if tip[q] == tp or org[q] == op:
+                    return 2
+        starts = 0
+        start = s
+        for p in range(s, e):
+            if _find(tip, s, e, org[p]) < 0:
+                starts += 1
+                start = p
+        if starts > 1:
+            return 3
+        count = 1
+        cur = start
+        while count <= d:
+            nxt = _find(org, s, e, tip[cur])
+            if nxt < 0 or nxt == start:
+                break
+            cur = nxt
+            count += 1
+        if count != d:
+            return 3
+    return 0

@@ -105,8 +105,8 @@ def curve_curvature(P, closed: bool = True) -> np.ndarray:
 
 def _angle_sums(V, F):
     """Sum of the corner angles at every vertex, shape (n,)."""
-    V, Fa, _ = _mesh(V, F)
-    theta = corner_angles(V, F)
+    V, Fa, _, _ = _mesh_scaled(V, F, connectivity=True)
+    theta = corner_angles(V, Fa)
     return np.bincount(Fa.reshape(-1), weights=theta.reshape(-1), minlength=len(V))
 
 
@@ -204,8 +204,9 @@ def mean_curvature(V, F, mass: str = "mixed") -> np.ndarray:
     Lecture 003 defines :math:`H(v_i) = \tfrac12\lVert\Delta_S x_i\rVert` (unsigned); the sign
     makes convex regions positive with outward normals. Units 1/length, shape ``(n,)``.
     """
-    V, F, topo, e = _mesh_scaled(V, F, need_topology=True)
-    return _unscale(_signed_mean_curvature(V, topo, mass), -1, e, "the mean curvature")
+    V, F, topo, e = _mesh_scaled(V, F, connectivity=True)
+    return _unscale(_signed_mean_curvature(V, F if topo is None else topo, mass), -1, e,
+                    "the mean curvature")
 
 
 def _signed_mean_curvature(V, topo, mass):

@@ -3,7 +3,9 @@ and local averaging").
 
 Every function takes vertex positions ``V`` (n, 3) and either a face array ``F`` (m, 3)
 or a :class:`~ddg.Topology` built from it. Passing a ``Topology`` skips the connectivity
-work and its validation, which is what loops over changing positions should do.
+work and its validation, which is what loops over changing positions should do. What is
+checked where is the validation policy in :mod:`ddg.mesh`: per-face quantities accept any
+triangles, vertex and edge quantities need an oriented manifold mesh on either path.
 
 Quantities and where they live
 ------------------------------
@@ -31,7 +33,7 @@ import numpy as np
 
 from . import _kernels
 from .errors import MeshError
-from .mesh import Topology, _listing, _scaled_vertices, _unscale, as_faces, as_vertices
+from .mesh import Topology, _listing, _scaled_vertices, _unscale, as_faces, as_vertices, check_connectivity
 
 __all__ = [
     "corner_angles",
@@ -70,8 +72,12 @@ def _mesh(V, F, need_topology: bool = False):
 _THREADS: int | None = None  # DDG_NUM_THREADS, read once at the first parallel call
 
 
-def _mesh_scaled(V, F, need_topology: bool = False):
+def _mesh_scaled(V, F, need_topology: bool = False, connectivity: bool = False):
     """:func:`_mesh` with ``V`` rescaled by an exact power of two: ``(V / 2**e, F, topo, e)``.
+
+    With ``connectivity`` a plain face array must pass :func:`ddg.mesh.check_connectivity`
+    (the checks of :class:`~ddg.Topology`, without building one); a Topology passed them
+    when it was built.
 
     ``e`` is 0 for all but extreme coordinates (beyond about 1e+-38, see
     :func:`ddg.mesh._vertices_and_exponent`), where the products of coordinate
@@ -82,9 +88,11 @@ def _mesh_scaled(V, F, need_topology: bool = False):
         V, e = _scaled_vertices(V, F.n_vertices)
         return V, F.F, F, e
     V, e = _scaled_vertices(V)
-    F = as_faces(F, V.shape[0])
-    topo = Topology(F, V.shape[0]) if need_topology else None
-    return V, F, topo, e
+    if need_topology:
+        topo = Topology(F, V.shape[0])
+        return V, topo.F, topo, e
+    F = check_connectivity(F, V.shape[0]) if connectivity else as_faces(F, V.shape[0])
+    return V, F, None, e
 
 
 def _threads() -> int:
@@ -395,7 +403,7 @@ def vertex_normals(V, F, weighting: str = "angle") -> np.ndarray:
     """
     if weighting not in _WEIGHTINGS:
         raise ValueError(f"weighting must be one of {_WEIGHTINGS}, got {weighting!r}")
-    V, F, _, _ = _mesh_scaled(V, F)
+    V, F, _, _ = _mesh_scaled(V, F, connectivity=True)
     out = _vertex_normal_sums(V, F, _WEIGHTINGS.index(weighting))
     if _kernels.normalize_rows(out):
         bad = np.flatnonzero(~(np.abs(out).sum(axis=1) > 0))
@@ -528,7 +536,7 @@ def vertex_areas(V, F, kind: str = "mixed") -> np.ndarray:
     """
     if kind not in _AREA_KINDS:
         raise ValueError(f"kind must be one of {_AREA_KINDS}, got {kind!r}")
-    V, F, _, e = _mesh_scaled(V, F)
+    V, F, _, e = _mesh_scaled(V, F, connectivity=True)
     n = V.shape[0]
     what = f"the {kind} vertex areas"
     if kind == "barycentric":

@@ -16,10 +16,43 @@ Conventions (chapter "Notation and conventions")
   as ``j -> i``; ``-1`` marks a missing face (a boundary edge).
 * The flap of edge ``e`` is ``(i, j, k, l)``: its vertices and the vertices opposite it in
   ``edge_faces[e, 0]`` (``k``) and ``edge_faces[e, 1]`` (``l``).
+
+Validation policy
+-----------------
+Every function of :mod:`ddg` that takes a mesh checks its input; what it checks depends on
+what its result depends on, and is the same whether ``F`` is a face array or a
+:class:`Topology`. Bad input raises :class:`~ddg.MeshError` (a ``ValueError``) naming the
+offending elements (the first ten and a count); nothing is repaired silently.
+
+1. *Always* (every function, one pass over the arrays): ``V`` is a real ``(n, 3)`` array of
+   finite numbers, ``F`` a non-empty integer ``(m, 3)`` array with every index in
+   ``[0, n)``. Coordinates of any magnitude a float64 holds are accepted: beyond about
+   ``1e±38`` they are rescaled by an exact power of two before products of coordinate
+   differences are formed, and a result that float64 cannot hold (an area of a mesh at
+   ``1e300``) is an error, not ``inf`` or 0.
+2. *Where the formula divides by it*: faces of zero area (normals, cotangents, Voronoi and
+   mixed areas, gradients).
+3. *Connectivity*, the conditions :class:`Topology` checks: no face with a repeated index,
+   no edge with more than two faces, consistent orientation, one fan of faces at every
+   vertex, no unreferenced vertex. Checked by every function whose result combines the
+   faces around a vertex or an edge — vertex normals and areas, edge lengths, dihedral
+   angles, cotan weights and Laplacians, mass matrices, the divergence and vertex
+   gradients, the solvers, angle defect and the curvatures — because there a non-manifold
+   or inconsistently oriented mesh gives a number that is no property of a surface.
+   Given a face array they run :func:`check_connectivity` (a compiled pass, remembered for
+   face arrays seen recently and still equal); given a ``Topology`` nothing, it was
+   checked when built. Pass a ``Topology`` in loops that change ``V`` only.
+4. *Not checked* where a result is a property of each face alone: face areas, normals,
+   corner angles and cotangents, edge vectors, hat-function gradients, the gradient
+   operator and barycentric coordinates accept any set of triangles.
+
+:func:`validate_mesh` checks everything at once and :func:`inspect_mesh` lists every defect
+without raising.
 """
 
 from __future__ import annotations
 
+import threading
 import warnings
 from dataclasses import dataclass, field
 
@@ -35,6 +68,7 @@ __all__ = [
     "Topology",
     "as_faces",
     "as_vertices",
+    "check_connectivity",
     "inspect_mesh",
     "validate_mesh",
 ]
@@ -525,6 +559,62 @@ def validate_mesh(V, F, *, closed: bool = False, unreferenced: str = "error",
             stacklevel=2,
         )
     return np.asarray(V, dtype=np.float64), np.asarray(F, dtype=np.int64)
+
+
+# Face arrays that passed check_connectivity, as private copies (most recent first): a
+# later call with an equal array (compared element by element, so an edit is always
+# seen) skips the check. Bounded in total size.
+_CHECKED: list[tuple[int, np.ndarray]] = []
+_CHECKED_BYTES = 64 * 2**20
+_CHECKED_LOCK = threading.Lock()
+
+
+def check_connectivity(F, n_vertices: int) -> np.ndarray:
+    """Check that ``F`` is an oriented manifold mesh using all ``n_vertices`` vertices.
+
+    The conditions :class:`Topology` checks — no face with a repeated index, no edge with
+    more than two faces or with two faces traversing it the same way, every vertex's faces
+    one fan, no unreferenced vertex — in one compiled pass, without building the
+    connectivity. A face array equal to one checked recently (and still equal: the
+    comparison is element by element) is recognised in one pass and not checked again.
+
+    Parameters
+    ----------
+    F : (m, 3) array_like of int
+    n_vertices : int
+
+    Returns
+    -------
+    F : (m, 3) C-contiguous int64 array (as :func:`as_faces` returns it)
+
+    Raises
+    ------
+    MeshError
+        The error :class:`Topology` raises, naming the offending elements.
+    """
+    F = as_faces(F, n_vertices)
+    n = int(n_vertices)
+    with _CHECKED_LOCK:
+        for k, (nk, Fk) in enumerate(_CHECKED):
+            if nk == n and Fk.shape == F.shape and np.array_equal(Fk, F):
+                _CHECKED.insert(0, _CHECKED.pop(k))
+                return F
+    small = n < 2**31
+    tip = np.empty(F.size, dtype=np.int32 if small else np.int64)
+    org = np.empty_like(tip)
+    if _kernels.connectivity_defect(F, n, tip, org):
+        Topology(F, n)  # raises, naming the offending elements
+        raise MeshError("not an oriented manifold mesh")  # pragma: no cover - both checks agree
+    if F.nbytes <= _CHECKED_BYTES:
+        with _CHECKED_LOCK:
+            _CHECKED.insert(0, (n, F.copy()))
+            total = 0
+            for k, (_, Fk) in enumerate(_CHECKED):
+                total += Fk.nbytes
+                if total > _CHECKED_BYTES:
+                    del _CHECKED[k:]
+                    break
+    return F
 
 
 def _readonly(a: np.ndarray) -> np.ndarray:

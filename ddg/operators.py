@@ -26,7 +26,7 @@ import scipy.sparse.linalg as spla
 from . import _kernels
 from .errors import MeshError
 from .geometry import _face_quantities, _mesh, _mesh_scaled, _scaled_areas, _zero_area_error, vertex_areas
-from .mesh import Topology, _group_halfedges, _listing, _scaled_vertices, _unscale, as_faces, as_vertices
+from .mesh import Topology, _group_halfedges, _listing, _scaled_vertices, _unscale, as_faces, check_connectivity
 
 __all__ = [
     "ImplicitDiffusion",
@@ -135,7 +135,7 @@ def _edges_of(V, F):
         V, e = _scaled_vertices(V, topo.n_vertices)
         return V, topo.F, topo.edges, topo.halfedge_edge, _pattern(topo), topo, e
     V, e = _scaled_vertices(V)
-    F = as_faces(F, V.shape[0])
+    F = check_connectivity(F, V.shape[0])
     n = V.shape[0]
     origin, tip, order, he_edge, starts, counts = _group_halfedges(F, n)
     first = order[starts]
@@ -213,7 +213,7 @@ def cotan_laplacian(V, F) -> sp.csr_matrix:
         cot = _cot_from_quantities(_face_quantities(V, F, dots=True), "the cotan Laplacian")
         w = 0.5 * np.bincount(he_edge, weights=cot.reshape(-1), minlength=len(edges))
         return pat.assemble(w)
-    V, F, _, _ = _mesh_scaled(V, F)
+    V, F, _, _ = _mesh_scaled(V, F, connectivity=True)
     n = V.shape[0]
     cot = _cot_from_quantities(_face_quantities(V, F, dots=True), "the cotan Laplacian")
     if 6 * F.shape[0] + n >= 2**31:  # pragma: no cover - int32 indices would overflow
@@ -706,7 +706,7 @@ def divergence_operator(V, F) -> sp.csr_matrix:
     divergence at every vertex (weak form: :math:`\int_M \nabla\varphi_i\cdot X` with a sign),
     and :math:`D G = L_w`.
     """
-    V, F, _, e = _mesh_scaled(V, F)
+    V, F, _, e = _mesh_scaled(V, F, connectivity=True)
     G = _gradient_operator(V, F)
     A = _scaled_areas(V, F, 0.5)
     return _unscale((-(G.T @ sp.diags(np.tile(A, 3)))).tocsr(), 1, e, "the divergence operator")
@@ -726,7 +726,7 @@ def edge_gradient(V, F, f) -> np.ndarray:
 def vertex_gradient(V, F, f) -> np.ndarray:
     r"""Area-weighted average of the face gradients around every vertex, shape ``(n, 3)``:
     :math:`\nabla f(v) = \sum_{T\ni v} A_T\nabla f|_T / \sum_{T\ni v} A_T`."""
-    V, F, _, e = _mesh_scaled(V, F)
+    V, F, _, e = _mesh_scaled(V, F, connectivity=True)
     g = face_gradient(V, F, f)
     A = _scaled_areas(V, F, 0.5)
     n = len(V)

@@ -106,7 +106,12 @@ def test_gauss_bonnet_on_the_cow_pinched_at_a_vertex():
     V, F = ddg.load_mesh(shared_mesh_path("cow.obj"))
     chi = len(V) - len({tuple(sorted(e)) for f in F for e in ((f[0], f[1]), (f[1], f[2]), (f[2], f[0]))}) + len(F)
     assert chi == 1
-    assert ddg.angle_defect(V, F).sum() == pytest.approx(2 * np.pi * chi, abs=1e-10)
+    # the angle defect is a curvature of manifold vertices only: refused, naming the pinch
+    with pytest.raises(ddg.MeshError, match=r"non-manifold vertices \(more than one fan of faces\): 253$"):
+        ddg.angle_defect(V, F)
+    # the corner angles (per face) are defined; their defects still add up to 2 pi chi
+    defects = 2 * np.pi * len(V) - ddg.corner_angles(V, F).sum()
+    assert defects == pytest.approx(2 * np.pi * chi, abs=1e-10)
 
 
 def test_gauss_bonnet_with_boundary_on_the_bunny():

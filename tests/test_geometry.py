@@ -180,13 +180,16 @@ def test_angle_weighted_normal_ignores_the_triangulation_of_flat_parts():
                 p[a], p[b] = np.cos(t), np.sin(t)
                 P.append(p)
             F += [[0, start + i, start + i + 1] for i in range(k)]
-        return np.array(P), np.array(F)
+        # the quadrants share their rims on the axes: one fan of faces around the corner
+        P, inv = np.unique(np.round(np.array(P), 12), axis=0, return_inverse=True)
+        return P, inv.reshape(-1)[np.array(F)]
 
     normals = {w: [] for w in ("uniform", "area", "angle")}
     for splits in [(1, 1, 1), (3, 1, 2), (5, 4, 1)]:
         V, F = corner(splits)
+        o = int(np.flatnonzero((V == 0).all(axis=1))[0])
         for w in normals:
-            normals[w].append(ddg.vertex_normals(V, F, w)[0])
+            normals[w].append(ddg.vertex_normals(V, F, w)[o])
     ang = np.array(normals["angle"])
     assert np.allclose(ang, ang[0], atol=1e-15)
     assert np.allclose(ang[0], np.ones(3) / np.sqrt(3))
@@ -446,11 +449,16 @@ def test_quantities_that_stay_finite_on_degenerate_faces():
 
 
 def test_vanishing_vertex_normal_is_named():
-    # two faces with opposite normals around vertex 0 only (a folded sheet)
-    V = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], [0, -1, 0]])
-    F = np.array([[0, 1, 2], [0, 1, 3]])  # not consistently oriented: normals cancel at 0, 1
-    with pytest.raises(ddg.MeshError, match=r"vanishes at vertices 0, 1"):
-        ddg.vertex_normals(V, F, "uniform")
+    # a sheet folded flat onto itself: consistently oriented, the two normals opposite,
+    # so they cancel at the vertices 0 and 1 of the fold
+    V = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 1, 0]])
+    F = np.array([[0, 1, 2], [1, 0, 3]])
+    for weighting in ("uniform", "area", "angle"):
+        with pytest.raises(ddg.MeshError, match=r"vanishes at vertices 0, 1$"):
+            ddg.vertex_normals(V, F, weighting)
+    # the same two faces inconsistently oriented are refused before any normal is formed
+    with pytest.raises(ddg.MeshError, match="inconsistently oriented"):
+        ddg.vertex_normals(V, [[0, 1, 2], [0, 1, 3]], "uniform")
 
 
 @pytest.mark.parametrize("call, text", [
