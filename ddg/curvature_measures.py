@@ -859,6 +859,11 @@ def edge_shape_operators(V, F) -> np.ndarray:
     makes :math:`\operatorname{tr}S_E = H_E` (and :math:`S_E` independent of the units of
     length) is :math:`1/\lVert E\rVert^2`, used here.
 
+    The triangle-averaged operator of :func:`triangle_shape_operators` (``frame="ambient"``)
+    is the average of the edge operators turned into the plane of the face,
+    :math:`S_f = \frac{1}{2a_f}\sum_{E\subset f}\lVert E\rVert H_E\,t_Et_E^{\mathsf T}` with
+    :math:`t_E = n_f \times E/\lVert E\rVert`, eq. (dc-triangle-from-edges).
+
     Raises
     ------
     MeshError
