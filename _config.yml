@@ -49,7 +49,8 @@ html:
   use_repository_button: true
   use_issues_button: false
   use_edit_page_button: false
-  home_page_in_navbar: true
+  # the title at the top of the sidebar already links to the first page: no second entry
+  home_page_in_navbar: false
   use_multitoc_numbering: true
   extra_footer: ""
   comments:
@@ -80,15 +81,44 @@ sphinx:
   local_extensions:
     ddg_book: book/_ext
   config:
-    # MathJax 3 is served from the book itself (copied by scripts/build-book into
+    # MathJax 4 is served from the book itself (copied by scripts/build-book into
     # book/_extra/_vendor/mathjax, published as _vendor/mathjax). The path is relative to _static.
+    # Its font is served from _vendor/mathjax/fonts. Display formulas wider than the column
+    # are broken into lines where it is narrow (phones), as are long inline formulas.
+    # book/_ext/ddg_book.py leaves MathJax out of pages without math.
     mathjax_path: ../_vendor/mathjax/tex-chtml.js
+    mathjax3_config:
+      loader:
+        paths:
+          fonts: "[mathjax]/fonts"
+      output:
+        displayOverflow: linebreak
+        linebreaks:
+          inline: true
+      options:
+        # speech and Braille generation (and the explorer built on them) are off: they cost
+        # seconds per page of typesetting; the assistive MathML for screen readers stays
+        enableEnrichment: false
+        enableSpeech: false
+        enableBraille: false
+        enableExplorer: false
+        menuOptions:
+          settings:
+            enrich: false
+            speech: false
+            braille: false
+            assistiveMml: true
     html_context:
       default_mode: light
+    # One search: the button in the page header (the theme also puts a search field at the
+    # top of the sidebar, a second search box on every page).
+    html_sidebars:
+      "**": ["navbar-logo.html", "icon-links.html", "sbt-sidebar-nav.html"]
     html_extra_path:
       - book/_extra
     nb_output_stderr: remove
     nb_execution_raise_on_error: true
     nb_merge_streams: true
     bibtex_reference_style: author_year
-    bibtex_default_style: plain
+    # list labelled "Author et al., year" (book/_ext/ddg_book.py), as the text cites
+    bibtex_default_style: author_year

@@ -4,7 +4,7 @@
 # Idempotent and fast when everything is in place:
 #   1. Debian packages the 3D renderer (VTK off screen via EGL/Mesa) and the browser check need
 #   2. the virtual environment .venv with the exact versions of constraints.txt
-#   3. the JavaScript assets (MathJax 3, plotly.js) from package-lock.json, copied into
+#   3. the JavaScript assets (MathJax 4, plotly.js) from package-lock.json, copied into
 #      book/_extra/_vendor, which the book publishes as _vendor/ (html_extra_path)
 #   4. the environment for executing notebooks headless
 
@@ -79,14 +79,14 @@ ddg_js_assets() {
     if [ ! -f "$vendor/.ddg-installed" ] || [ "$(cat "$vendor/.ddg-installed")" != "$lock_hash" ]; then
         log "copying MathJax and plotly.js into $vendor"
         rm -rf "$vendor"
-        local mj=node_modules/mathjax/es5 dst="$vendor/mathjax"
-        mkdir -p "$dst/output/chtml/fonts" "$dst/input/tex" "$vendor/plotly"
-        # trimmed MathJax 3: the combined TeX->CHTML component plus what it loads on demand
-        cp "$mj/tex-chtml.js" "$dst/"
-        cp -r "$mj/output/chtml/fonts/woff-v2" "$dst/output/chtml/fonts/"
-        cp -r "$mj/input/tex/extensions" "$dst/input/tex/"
-        cp -r "$mj/a11y" "$mj/sre" "$mj/ui" "$dst/"
-        cp node_modules/mathjax/LICENSE "$dst/"
+        local mj=node_modules/mathjax dst="$vendor/mathjax"
+        local font=node_modules/@mathjax/mathjax-newcm-font
+        mkdir -p "$dst/fonts/mathjax-newcm-font" "$vendor/plotly"
+        # MathJax 4: the combined TeX->CHTML component plus what it loads on demand, and its
+        # default font (served from _vendor/mathjax/fonts: loader.paths.fonts in _config.yml)
+        cp "$mj/tex-chtml.js" "$mj/LICENSE" "$dst/"
+        cp -r "$mj/input" "$mj/output" "$mj/a11y" "$mj/sre" "$mj/ui" "$dst/"
+        cp -r "$font/chtml" "$font/chtml.js" "$font/package.json" "$dst/fonts/mathjax-newcm-font/"  # Apache-2.0
         # plotly.js partial bundle with the 3D traces (Mesh3d); see ddg.plotting.PLOTLY_BUNDLE
         cp node_modules/plotly.js-gl3d-dist-min/plotly-gl3d.min.js "$vendor/plotly/"
         cp node_modules/plotly.js-gl3d-dist-min/LICENSE "$vendor/plotly/"

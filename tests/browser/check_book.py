@@ -16,11 +16,27 @@ system's Chromium through Playwright (never ``playwright install``), and fails w
   ``<canvas>`` with actual pixels, or
 - weighs 2 MB or more: the page plus everything it loads, counted in bytes transferred
   (with a cold cache). The test server compresses text responses with gzip as any static host
-  does; the decoded size is printed too.
+  does; the decoded size is printed too,
+- has a folded box (a solution) whose title link does not unfold it or leaves the page,
+- has, at 1280 px or at 390 px (a phone), a display formula that is cut off or scrolls
+  (at 390 px a formula may scroll only with the visible cue of _static/ddg.css), an equation
+  number over its formula, or an inline formula cut off by its container or the screen edge
+  (measured with every folded box and hidden input opened),
+- has an ``<img>`` or interactive view outside a ``<figure>`` with a non-empty
+  ``<figcaption>``, or an ``<img>`` whose alt text is empty or a file name,
+- shows a Markdown pipe table as text ("| --- |") instead of an HTML table, or
+- at 390 px: a tap on ☰ does not open the navigation drawer (or on the "On this page"
+  button the page's contents), or Escape does not close it again.
+
+Every offender is printed under its page, with the width, the equation number, the box
+(theorem, proof, ...) and the section, and the start of the formula's TeX.
+
+    python tests/browser/check_book.py _build/html --only triangle-meshes   # one page
+    python tests/browser/check_book.py _build/html --report FILE            # also to FILE
 
 One line is printed per page, then ``browser check: N pages, M figures, K interactive views,
-F failures``; the exit status is 1 when F > 0. A full-page screenshot of one chapter is written
-to ``_build/browser/`` for humans.
+... F failures``; the exit status is 1 when F > 0. Screenshots of one chapter (full page at
+1280 px, first screen at 390 px) are written to ``_build/browser/`` for humans.
 
 This file is not collected by pytest (tests/browser is in ``norecursedirs`` and the name does
 not start with ``test_``).
@@ -43,7 +59,7 @@ from urllib.parse import urlsplit
 PAGE_BUDGET = 2 * 1024 * 1024  # bytes transferred per page (cold cache)
 NAV_TIMEOUT_MS = 60_000
 RENDER_TIMEOUT_MS = 30_000
-DRAWER_TIMEOUT_MS = 3_000
+DRAWER_TIMEOUT_MS = 10_000
 LOCAL_HOSTS = {"127.0.0.1", "localhost"}
 SKIP_PAGES = {"genindex.html", "search.html", "py-modindex.html"}
 SCREENSHOT_PAGE = "book/how-to-use.html"
@@ -454,6 +470,35 @@ def check_phone(browser, base_url: str, rel: str, screenshot: Path | None) -> li
     return list(dict.fromkeys(failures))
 
 
+_FOLDED_STATE_JS = """(id) => {
+  const box = document.getElementById(id);
+  return {hidden: box.classList.contains('toggle-hidden'), url: location.href};
+}"""
+
+
+def check_folded_title(page) -> list[str]:
+    """A click on the link inside a folded box's title (sphinx-exercise's "Solution to
+    Exercise N") must unfold the box, without leaving the page or a JavaScript error."""
+    links = page.locator(".toggle > .admonition-title a")
+    if links.count() == 0:
+        return []
+    link = links.first
+    box_id = link.evaluate("(a) => a.closest('.toggle').id")
+    before = page.evaluate(_FOLDED_STATE_JS, box_id)
+    link.scroll_into_view_if_needed()
+    link.click()
+    page.wait_for_timeout(300)
+    after = page.evaluate(_FOLDED_STATE_JS, box_id)
+    out = []
+    if after["url"] != before["url"]:
+        out.append(f"a click on a folded box's title link leaves the page (to {after['url']})")
+    elif after["hidden"] == before["hidden"]:
+        out.append("a click on a folded box's title link does not unfold it")
+    else:
+        link.click()  # and folds it again
+    return out
+
+
 def check_page(browser, base_url: str, rel: str, screenshot: Path | None) -> PageResult:
     res = PageResult(rel)
     context = browser.new_context(viewport=DESKTOP, service_workers="block")
@@ -532,6 +577,7 @@ def check_page(browser, base_url: str, rel: str, screenshot: Path | None) -> Pag
             colors = _distinct_colors(view.screenshot())
             if colors < 8:
                 res.failures.append(f"interactive view {k} is blank ({colors} colors)")
+        res.failures += check_folded_title(page)
         page.wait_for_load_state("networkidle", timeout=NAV_TIMEOUT_MS)
         if screenshot is not None:
             screenshot.parent.mkdir(parents=True, exist_ok=True)
