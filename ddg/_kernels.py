@@ -293,6 +293,16 @@ def cotan_csr(F, cot, n):
 
 
 @_jit
+def equal_faces(a, b):
+    """Whether the 1-D integer arrays ``a`` and ``b`` (equal lengths, any integer types)
+    hold the same numbers; stops at the first difference."""
+    for t in range(a.shape[0]):
+        if a[t] != b[t]:
+            return False
+    return True
+
+
+@_jit
 def _find(keys, lo, hi, x):
     """Position of ``x`` in ``keys[lo:hi]`` (a linear scan), or -1."""
     for p in range(lo, hi):

@@ -594,9 +594,10 @@ def check_connectivity(F, n_vertices: int) -> np.ndarray:
     """
     F = as_faces(F, n_vertices)
     n = int(n_vertices)
+    flat = F.reshape(-1)
     with _CHECKED_LOCK:
         for k, (nk, Fk) in enumerate(_CHECKED):
-            if nk == n and Fk.shape == F.shape and np.array_equal(Fk, F):
+            if nk == n and Fk.size == flat.size and _kernels.equal_faces(Fk, flat):
                 _CHECKED.insert(0, _CHECKED.pop(k))
                 return F
     small = n < 2**31
@@ -607,7 +608,7 @@ def check_connectivity(F, n_vertices: int) -> np.ndarray:
         raise MeshError("not an oriented manifold mesh")  # pragma: no cover - both checks agree
     if F.nbytes <= _CHECKED_BYTES:
         with _CHECKED_LOCK:
-            _CHECKED.insert(0, (n, F.copy()))
+            _CHECKED.insert(0, (n, flat.astype(np.int32 if small else np.int64)))  # a copy
             total = 0
             for k, (_, Fk) in enumerate(_CHECKED):
                 total += Fk.nbytes
