@@ -123,6 +123,13 @@ def angle_defect(V, F) -> np.ndarray:
     -------
     Omega : (n,) float array, radians. Same as ``igl.gaussian_curvature``.
 
+    Raises
+    ------
+    MeshError
+        If ``F`` is not an oriented manifold mesh using every vertex: at a vertex with two
+        fans of faces :math:`2\pi - \sum\theta` is no curvature (validation policy of
+        :mod:`ddg.mesh`).
+
     Examples
     --------
     >>> import numpy as np, ddg

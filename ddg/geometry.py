@@ -393,7 +393,9 @@ def vertex_normals(V, F, weighting: str = "angle") -> np.ndarray:
     Raises
     ------
     MeshError
-        If a face has zero area, or the weighted sum vanishes at a vertex (both named).
+        If a face has zero area, or the weighted sum vanishes at a vertex (both named), or
+        ``F`` is not an oriented manifold mesh using every vertex (validation policy of
+        :mod:`ddg.mesh`): on an inconsistently oriented mesh the face normals would cancel.
 
     Notes
     -----
@@ -520,7 +522,8 @@ def vertex_areas(V, F, kind: str = "mixed") -> np.ndarray:
     Raises
     ------
     MeshError
-        On zero-area faces (named) for ``"voronoi"`` and ``"mixed"``.
+        On zero-area faces (named) for ``"voronoi"`` and ``"mixed"``, and if ``F`` is not
+        an oriented manifold mesh using every vertex (validation policy of :mod:`ddg.mesh`).
 
     Notes
     -----

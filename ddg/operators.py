@@ -198,7 +198,9 @@ def cotan_laplacian(V, F) -> sp.csr_matrix:
     Raises
     ------
     MeshError
-        On zero-area faces (named), whose cotangents are infinite.
+        On zero-area faces (named), whose cotangents are infinite, and, as for every
+        vertex quantity, if ``F`` is not an oriented manifold mesh using every vertex
+        (the validation policy of :mod:`ddg.mesh`; the same error on both paths).
 
     Examples
     --------
