@@ -134,10 +134,20 @@ def _load_all() -> None:
     )
 
 
+# The chapters in the order of the book (_toc.yml); exercises of other chapters come last.
+_BOOK_ORDER = ("How to use this book", "Notation and conventions", "Triangle meshes",
+               "Normals and local averaging", "Functions on meshes and their gradients",
+               "The Laplace–Beltrami operator", "Smooth surfaces", "Discrete curvatures",
+               "Convergence of discrete geometry")
+
+
 def list_exercises() -> list[tuple[str, str, str]]:
-    """``(name, chapter, title)`` of every registered exercise."""
+    """``(name, chapter, title)`` of every registered exercise, in the order of the book
+    (within a chapter, in the order the chapter registers them)."""
     _load_all()
-    return [(e.name, e.chapter, e.title) for e in _REGISTRY.values()]
+    rank = {c: k for k, c in enumerate(_BOOK_ORDER)}
+    ordered = sorted(_REGISTRY.values(), key=lambda e: rank.get(e.chapter, len(rank)))
+    return [(e.name, e.chapter, e.title) for e in ordered]
 
 
 def check(name: str, fn, *, verbose: bool = True) -> CheckReport:
