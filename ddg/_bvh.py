@@ -4,8 +4,9 @@ A binary tree of axis-aligned boxes over the triangles (median split of the box 
 along the longest axis, at most ``LEAF_SIZE`` triangles per leaf) answers "which triangle
 is nearest to ``p``" by branch and bound: a subtree is skipped when its box is farther
 from ``p`` than the best triangle found so far, and the nearer child is visited first.
-Building the tree takes :math:`O(m\\log^2 m)` time and :math:`O(m)` memory; a query
-visits :math:`O(\\log m)` boxes on typical meshes, never holding more than one candidate.
+Building the tree takes :math:`O(m\log m)` time (a linear-time median selection per
+level) and :math:`O(m)` memory; a query visits :math:`O(\log m)` boxes on typical
+meshes, never holding more than one candidate.
 
 The point–triangle formula is Ericson's region test (Real-Time Collision Detection,
 §5.1.5), the same as :func:`ddg.convergence.point_triangle_closest`, whose plain NumPy
@@ -35,6 +36,33 @@ __all__: list[str] = []
 LEAF_SIZE = 4
 SLIVER = (64 * 2.0**-52) ** 2  # sin^2 of the smallest corner angle treated as a triangle
 STACK = 256  # > 2 * depth: the median split keeps the depth at ceil(log2(m / LEAF_SIZE)) + 1
+
+
+@_jit
+def _select(order, cen, axis, s, e, k):
+    """Reorder ``order[s:e]`` so that ``order[k]`` has the k-th smallest ``cen[:, axis]``,
+    none after it smaller and none before it larger (Hoare's quickselect, median-of-three
+    pivot): the median split in linear time, without sorting."""
+    lo, hi = s, e - 1
+    while hi > lo:
+        a, b, c = cen[order[lo], axis], cen[order[(lo + hi) // 2], axis], cen[order[hi], axis]
+        pivot = max(min(a, b), min(max(a, b), c))
+        i, j = lo, hi
+        while i <= j:
+            while cen[order[i], axis] < pivot:
+                i += 1
+            while cen[order[j], axis] > pivot:
+                j -= 1
+            if i <= j:
+                order[i], order[j] = order[j], order[i]
+                i += 1
+                j -= 1
+        if k <= j:
+            hi = j
+        elif k >= i:
+            lo = i
+        else:
+            return
 
 
 @_jit
@@ -76,14 +104,8 @@ def build(box_lo, box_hi):
         for d in range(1, 3):
             if chi[d] - clo[d] > chi[axis] - clo[axis]:
                 axis = d
-        idx = order[s:e].copy()
-        vals = np.empty(e - s)
-        for t in range(e - s):
-            vals[t] = cen[idx[t], axis]
-        perm = np.argsort(vals, kind="mergesort")
-        for t in range(e - s):
-            order[s + t] = idx[perm[t]]
         mid = (s + e) // 2
+        _select(order, cen, axis, s, e, mid)
         child[node] = n_nodes
         stack[sp, 0], stack[sp, 1], stack[sp, 2] = n_nodes, s, mid
         stack[sp + 1, 0], stack[sp + 1, 1], stack[sp + 1, 2] = n_nodes + 1, mid, e
