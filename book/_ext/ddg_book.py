@@ -126,8 +126,19 @@ def _register_author_year_style() -> None:
         pass
 
 
+def _repository_substitution(app, config):
+    """``{{ repository_url }}`` in the book's Markdown is _config.yml's ``repository.url``
+    (Jupyter Book passes it on as the theme option ``repository_url``): the one place where
+    the repository's address is set, also for the launch buttons."""
+    url = (config.html_theme_options or {}).get("repository_url", "")
+    subs = dict(getattr(config, "myst_substitutions", None) or {})
+    subs.setdefault("repository_url", url)
+    config.myst_substitutions = subs
+
+
 def setup(app):
     _register_author_year_style()
+    app.connect("config-inited", _repository_substitution)
     app.connect("html-page-context", _drop_thebe, priority=900)
     app.connect("html-page-context", _mathjax_only_with_math, priority=900)
     app.connect("build-finished", _drop_fontawesome_js)
