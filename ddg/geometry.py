@@ -416,15 +416,18 @@ def vertex_normals(V, F, weighting: str = "angle") -> np.ndarray:
 def _vertex_normal_sums(V, F, mode: int) -> np.ndarray:
     """``sum_{T ni v} alpha_T n_T`` at every vertex, shape (n, 3); raises on zero-area faces.
 
-    One fused compiled pass on one thread; on large meshes with several threads two
-    passes instead: the face terms in face blocks, then the sums in vertex blocks (each
-    thread reads every face and adds those of its own vertices). Both add the terms of a
-    vertex in face order, so the result does not depend on the number of threads.
+    One fused compiled pass on one thread. Angle weights (three ``atan2`` per face: compute
+    bound) on large meshes with several threads take two passes instead: the face terms
+    in face blocks, then the sums in vertex blocks (each thread reads every face and adds
+    those of its own vertices). Both add the terms of a vertex in face order, so the result
+    does not depend on the number of threads. Area and uniform weights stay on one thread:
+    their pass is bound by memory traffic, which the split doubles (measured: about twice
+    the CPU time for the same result), while for angle weights it adds about a tenth.
     """
     n, m = V.shape[0], F.shape[0]
     out = np.zeros((n, 3))
     workers = _threads()
-    if workers == 1 or m < _PARALLEL_MIN:
+    if workers == 1 or m < _PARALLEL_MIN or mode != 2:
         bad = _kernels.vertex_normal_sums(V, F, mode, out)
     else:
         N = np.empty((m, 3))

@@ -310,7 +310,12 @@ def test_vertex_normals_use_the_threads_and_match_serial(monkeypatch, weighting)
     monkeypatch.setattr(ddg._kernels, "vertex_normal_gather", spy)
     threaded = ddg.vertex_normals(V, F, weighting)
     assert np.array_equal(serial, threaded)
-    assert seen  # the threaded path ran
+    assert bool(seen) == (weighting == "angle")  # the threaded path ran where it pays
+    _set_threads(monkeypatch, "1")
+    seen.clear()
+    assert np.array_equal(ddg.vertex_normals(V, F, weighting), serial)
+    assert not seen  # DDG_NUM_THREADS=1: never the threaded path
+    _set_threads(monkeypatch, "3")
     V0 = V.copy()
     V0[F[7, 1]] = V0[F[7, 0]]  # a zero-area face is named on the threaded path too
     with pytest.raises(ddg.MeshError, match="zero-area faces"):
