@@ -94,6 +94,27 @@ def _scalar_location(scalars, V, F):
 # Static images (PyVista, off screen)
 # ----------------------------------------------------------------------------------------
 
+def _scalar_bar_layout(window_size, title, *, font_size=14, label_chars=8):
+    """PyVista ``scalar_bar_args`` that keep the vertical colour bar inside the image.
+
+    VTK places a vertical bar's labels to its right and centres its title above it; with
+    the default placement both are cut off at the right edge of smaller images. The bar is
+    moved left by the width its labels and title need (estimated from the font size: about
+    0.6 em per character), with labels in ``%.3g``.
+    """
+    width_px = float(window_size[0])
+    char = 0.6 * font_size
+    bar = max(12.0, 0.03 * width_px)
+    labels = label_chars * char
+    title_half = 0.5 * len(title or "") * char
+    right = max(bar + labels, 0.5 * bar + title_half) + 8.0
+    x = max(0.5, 1.0 - right / width_px)
+    return {"title": title or "", "vertical": True, "color": "black",
+            "position_x": x, "position_y": 0.12, "width": bar / width_px, "height": 0.72,
+            "title_font_size": font_size, "label_font_size": font_size, "fmt": "%.3g",
+            "n_labels": 5, "bold": False}
+
+
 def render_png(V, F, scalars=None, *, normals=None, edges=True, cmap="viridis",
                window_size=(800, 500), camera=None, title=None, clim=None,
                scalar_bar_title=None, color="#d8dde6", normal_scale=None,
@@ -165,8 +186,7 @@ def render_png(V, F, scalars=None, *, normals=None, edges=True, cmap="viridis",
             plotter.add_mesh(
                 mesh, scalars="values", preference="point" if where == "vertex" else "cell",
                 cmap=cmap, clim=clim,
-                scalar_bar_args={"title": scalar_bar_title or "", "vertical": True,
-                                 "color": "black"},
+                scalar_bar_args=_scalar_bar_layout(window_size, scalar_bar_title),
                 **kw)
         else:
             plotter.add_mesh(mesh, color=color, **kw)

@@ -167,3 +167,22 @@ def test_interactive_view_with_caption_is_a_figure():
     assert html.startswith('<figure class="ddg-interactive-figure">')
     assert "<figcaption>An icosphere &lt;level 1&gt;</figcaption></figure>" in html
     assert "<figure" not in ddg.plotting.interactive_mesh(V, F).to_html()
+
+
+@pytest.mark.parametrize("window_size, title", [((420, 380), "error (deg)"),
+                                                ((560, 420), "kappa_min (mirrored)"),
+                                                ((800, 500), None)])
+def test_colour_bar_labels_and_title_stay_inside_the_image(window_size, title):
+    import io as _io
+
+    from PIL import Image
+
+    V, F = ddg.icosphere(2)
+    png = plotting.render_png(V, F, scalars=1000 * V[:, 2] - 2.0, window_size=window_size,
+                              scalar_bar_title=title, palette=False)
+    img = np.asarray(Image.open(_io.BytesIO(png)).convert("L"))
+    assert img.shape == (window_size[1], window_size[0])
+    # a clipped label or title leaves dark pixels in the outermost columns and rows
+    assert img[:, -4:].min() > 200 and img[:4, :].min() > 200 and img[-4:, :].min() > 200
+    # ... and the bar is there: dark label text in the right quarter of the image
+    assert img[:, 3 * window_size[0] // 4:].min() < 80
