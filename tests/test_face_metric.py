@@ -88,6 +88,9 @@ def test_gradient_through_reference_coordinates_equals_the_other_two_routes(name
     g = ddg.face_gradient_from_metric(V, F, u)
     g_ref = ddg.face_gradient(V, F, u)
     assert np.abs(g - g_ref).max() <= 1e-12 * np.abs(g_ref).max()
+    G = ddg.gradient_operator(V, F)                       # igl's layout: row d * m + f
+    g_op = (G @ u).reshape(3, len(F)).T
+    assert np.abs(g - g_op).max() <= 1e-12 * np.abs(g_op).max()
     # the hat functions: DX G⁻¹ ∇(B_c ∘ X) with ∇(B ∘ X) ∈ {(−1, −1), (1, 0), (0, 1)}
     gB = ddg.hat_function_gradients(V, F)
     DX, G = ddg.face_jacobians(V, F), ddg.face_metric(V, F)
