@@ -92,7 +92,7 @@ def _(fn):
             raise AssertionError(f"for m = {m}, n = {n} you return {got:.6g}, expected {want}.")
 
 
-@ex.add("has the limits 2π for m = n → ∞ and 2π √(1 + π⁴/4) ≈ 31.64 for m = n² → ∞",
+@ex.add("has the limits 2π for m = n → ∞ and 2π √(1 + π⁴/4) for m = n² → ∞",
         "")
 def _(fn):
     got = _scalar(fn, 3000, 3000)
