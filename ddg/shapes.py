@@ -422,8 +422,10 @@ def criss_cross_cylinder(n: int, height: float = 2 * np.pi):
     Unit radius; ``2 n`` vertices per ring at angles :math:`u_i = i\pi/n`; rings at heights
     :math:`v_j = j h_n` with :math:`h_n = 2\sin(\pi/(2n))` (the chord between neighbours of
     a ring), for ``j = 0, ..., J`` where ``J = floor(height / h_n)``, so the quads are
-    squares of side :math:`h_n` (the lecture puts its last ring at height :math:`2\pi`, a
-    slightly shorter last band; here every band is square and the height is ``J h_n``).
+    squares of side :math:`h_n`. (The lecture puts its rings at :math:`j h_n` for
+    :math:`j < 2n` and its last ring at height :math:`2\pi`, so its last band is *longer* than
+    :math:`h_n`, by :math:`2\pi - 2n h_n \approx \pi^3/(12 n^2)`; here every band is square
+    and the height is ``J h_n``.)
     Each square is split along a diagonal, alternating in a checkerboard, so interior
     vertices have valence 4 or 8 and every triangle is right isosceles.
 
