@@ -450,7 +450,8 @@ def _mass_fn(answer):
         unknown = sorted(str(x) for x in answer.free_symbols if str(x) != "A")
         if unknown:
             raise AssertionError(f"the expression uses the symbols {unknown}; only A is allowed.")
-        fn = sympy.lambdify([sympy.Symbol("A")], answer, modules="numpy")
+        own = {str(x): x for x in answer.free_symbols}  # keep the reader's assumptions
+        fn = sympy.lambdify([own.get("A", sympy.Symbol("A"))], answer, modules="numpy")
 
     def call(A):
         M = np.asarray(fn(float(A)), dtype=float)

@@ -387,7 +387,8 @@ def _formula(answer, names):
     if unknown:
         raise AssertionError(f"the expression uses the symbols {unknown}; only {list(names)} "
                              "are allowed.")
-    return sympy.lambdify([sympy.Symbol(n) for n in names], answer, modules="numpy")
+    own = {str(x): x for x in answer.free_symbols}  # keep the reader's assumptions
+    return sympy.lambdify([own.get(n, sympy.Symbol(n)) for n in names], answer, modules="numpy")
 
 
 def _values(fn, *columns):
