@@ -75,6 +75,7 @@ REFERENCES = {
     "local-mass-matrix": [
         lambda A: A / 12 * (np.eye(3) + np.ones((3, 3))),
         _A / 12 * (sympy.eye(3) + sympy.ones(3, 3)),
+        sympy.Symbol("A", positive=True) / 12 * (sympy.eye(3) + sympy.ones(3, 3)),
         # derived symbolically over the reference triangle, as the solution does
         sympy.Matrix(3, 3, lambda a, b: 2 * _A * sympy.integrate(
             sympy.integrate(_REF_HATS[a] * _REF_HATS[b], (_XI2, 0, 1 - _XI1)), (_XI1, 0, 1))),

@@ -11,6 +11,7 @@ from ddg.exercises import check
 
 CHAPTER = "Normals and local averaging"
 _L_ij, _L_ik, _T_j, _T_k = sympy.symbols("l_ij l_ik theta_j theta_k")
+_P = {str(x): x for x in sympy.symbols("l_ij l_ik theta_j theta_k", positive=True)}
 
 
 # --------------------------------------------------------------------------------------
@@ -95,6 +96,8 @@ REFERENCES = {
     "voronoi-corner-area": [
         lambda l_ij, l_ik, t_j, t_k: (l_ik**2 / np.tan(t_j) + l_ij**2 / np.tan(t_k)) / 8,
         (_L_ik**2 * sympy.cot(_T_j) + _L_ij**2 * sympy.cot(_T_k)) / 8,
+        # symbols with assumptions, as the book's cell declares them
+        (_P["l_ik"]**2 * sympy.cot(_P["theta_j"]) + _P["l_ij"]**2 * sympy.cot(_P["theta_k"])) / 8,
         # the same through cos/sin, as a reader may write it
         (_L_ik**2 * sympy.cos(_T_j) / sympy.sin(_T_j)
          + _L_ij**2 * sympy.cos(_T_k) / sympy.sin(_T_k)) / 8,
