@@ -45,19 +45,19 @@ def test_circumcentre_is_equidistant_and_in_the_plane():
     V, F = _random_triangles()
     C = cells.face_circumcenters(V, F)
     d = np.linalg.norm(V[F] - C[:, None, :], axis=2)
-    assert np.allclose(d, d[:, :1], rtol=1e-10)
+    assert np.allclose(d, d[:, :1], rtol=1e-13, atol=0)
     N = ddg.face_normals(V, F)
     off = np.einsum("fi,fi->f", C - V[F[:, 0]], N)
-    assert np.abs(off).max() < 1e-9 * d.max()
+    assert np.abs(off).max() < 2e-14 * d.max()
 
 
 def test_circumcentre_of_right_and_obtuse_triangles():
     V = np.array([[0.0, 0, 0], [2, 0, 0], [0, 2, 0], [4, 0, 0], [2, 0.5, 0]])
     C = cells.face_circumcenters(V, [[0, 1, 2], [0, 3, 4]])
-    assert np.allclose(C[0], [1, 1, 0], atol=1e-15)          # midpoint of the hypotenuse
+    assert np.allclose(C[0], [1, 1, 0], atol=1e-15, rtol=5e-14)          # midpoint of the hypotenuse
     # obtuse at (2, 0.5): circumcentre on x = 2, below the longest edge y = 0
-    assert np.isclose(C[1, 0], 2) and C[1, 1] < 0
-    assert np.isclose(np.linalg.norm(C[1] - V[0]), np.linalg.norm(C[1] - V[4]))
+    assert np.isclose(C[1, 0], 2, rtol=5e-14, atol=0) and C[1, 1] < 0
+    assert np.isclose(np.linalg.norm(C[1] - V[0]), np.linalg.norm(C[1] - V[4]), rtol=5e-14, atol=0)
 
 
 def test_circumcentre_moves_with_rigid_motions_and_scales():
@@ -65,13 +65,13 @@ def test_circumcentre_moves_with_rigid_motions_and_scales():
     R = Rotation.from_rotvec([0.3, -1.1, 0.7]).as_matrix()
     t = np.array([5.0, -2, 1])
     C = cells.face_circumcenters(V, F)
-    assert np.allclose(cells.face_circumcenters(V @ R.T + t, F), C @ R.T + t, atol=1e-10)
-    assert np.allclose(cells.face_circumcenters(1e-6 * V, F), 1e-6 * C, rtol=1e-9, atol=1e-18)
+    assert np.allclose(cells.face_circumcenters(V @ R.T + t, F), C @ R.T + t, atol=0, rtol=2e-12)
+    assert np.allclose(cells.face_circumcenters(1e-6 * V, F), 1e-6 * C, rtol=2e-11, atol=0)
 
 
 def test_barycentres():
     V, F = _random_triangles(10)
-    assert np.allclose(cells.face_barycenters(V, F), V[F].sum(axis=1) / 3)
+    assert np.allclose(cells.face_barycenters(V, F), V[F].sum(axis=1) / 3, rtol=5e-14, atol=0)
     topo = ddg.Topology(F)
     assert np.array_equal(cells.face_barycenters(V, topo), cells.face_barycenters(V, F))
 
@@ -88,7 +88,7 @@ def test_mixed_centre_is_circumcentre_or_midpoint_of_the_longest_edge():
     c = np.argmax(L, axis=1)  # longest edge is opposite the obtuse corner
     f = np.flatnonzero(obtuse)
     mid = 0.5 * (V[F[f, (c[f] + 1) % 3]] + V[F[f, (c[f] + 2) % 3]])
-    assert np.allclose(P[f], mid, atol=1e-15)
+    assert np.allclose(P[f], mid, atol=1e-15, rtol=5e-14)
     # and the mixed centre always lies in the closed triangle (barycentric coords >= 0)
     X = V[F][:, :, :2]
     T = np.stack([X[:, 1] - X[:, 0], X[:, 2] - X[:, 0]], axis=2)
@@ -113,8 +113,8 @@ def test_piece_areas_sum_to_vertex_areas(name, kind):
     a = _piece_areas(V, F, kind)
     A = np.bincount(F.ravel(), a.ravel(), minlength=len(V))
     ref = ddg.vertex_areas(V, F, kind)
-    assert np.allclose(A, ref, rtol=1e-12, atol=1e-15 * ref.max())
-    assert np.isclose(A.sum(), ddg.surface_area(V, F), rtol=1e-12)
+    assert np.allclose(A, ref, rtol=1e-12, atol=0)
+    assert np.isclose(A.sum(), ddg.surface_area(V, F), rtol=5e-14, atol=0)
 
 
 def test_voronoi_piece_is_the_voronoi_formula_and_negative_in_obtuse_triangles():
@@ -168,9 +168,9 @@ def test_mixed_cell_of_an_obtuse_corner_is_half_the_triangle():
     V = np.array([[0.0, 0, 0], [4, 0, 0], [2, 0.5, 0]])
     F = np.array([[0, 1, 2]])
     areas = [cells.polygon_area(cells.vertex_cell_polygon(V, F, v, "mixed")) for v in range(3)]
-    assert np.allclose(areas, [0.25, 0.25, 0.5], atol=1e-15)
+    assert np.allclose(areas, [0.25, 0.25, 0.5], atol=0, rtol=5e-14)
     vor = [cells.polygon_area(cells.vertex_cell_polygon(V, F, v, "voronoi")) for v in range(3)]
-    assert np.allclose(vor, ddg.vertex_areas(V, F, "voronoi"), atol=1e-15)
+    assert np.allclose(vor, ddg.vertex_areas(V, F, "voronoi"), atol=0, rtol=5e-14)
     assert vor[0] < 0 and vor[1] < 0 and vor[2] > 0.5  # the acute corners go negative
 
 
@@ -182,15 +182,15 @@ def test_polygon_area_signs_and_space_polygons():
     sq = np.array([[0.0, 0], [2, 0], [2, 1], [0, 1]])
     assert cells.polygon_area(sq) == 2.0
     assert cells.polygon_area(sq[::-1]) == -2.0
-    assert np.isclose(cells.polygon_area(sq + [1e6, -3e6]), 2.0, rtol=1e-9)
+    assert np.isclose(cells.polygon_area(sq + [1e6, -3e6]), 2.0, rtol=5e-14, atol=0)
     R = Rotation.from_rotvec([0.4, 0.2, -0.9]).as_matrix()
     P3 = np.column_stack([sq, np.zeros(4)]) @ R.T
     n = R @ np.array([0.0, 0, 1])
-    assert np.isclose(cells.polygon_area(P3, n), 2.0)
-    assert np.isclose(cells.polygon_area(P3, -n), -2.0)
+    assert np.isclose(cells.polygon_area(P3, n), 2.0, rtol=5e-14, atol=0)
+    assert np.isclose(cells.polygon_area(P3, -n), -2.0, rtol=5e-14, atol=0)
     # a figure eight: the two loops cancel
     eight = np.array([[0.0, 0], [1, 1], [1, 0], [0, 1]])
-    assert np.isclose(cells.polygon_area(eight), 0.0)
+    assert np.isclose(cells.polygon_area(eight), 0.0, rtol=0, atol=1e-15)
 
 
 # --------------------------------------------------------------------------------------
@@ -203,7 +203,8 @@ def test_errors():
         cells.face_circumcenters(V, [[0, 1, 2], [0, 1, 3]])
     with pytest.raises(ddg.MeshError):
         cells.face_cell_centers(V, [[0, 1, 2]], "mixed")
-    assert np.allclose(cells.face_cell_centers(V, [[0, 1, 2]], "barycentric"), [[1, 0, 0]])
+    assert np.allclose(cells.face_cell_centers(V, [[0, 1, 2]], "barycentric"), [[1, 0, 0]],
+                       rtol=0, atol=5e-14)
     Vg, Fg = ddg.grid(2, 2)
     with pytest.raises(ValueError, match="kind must be one of"):
         cells.face_cell_centers(Vg, Fg, "circumcentric")

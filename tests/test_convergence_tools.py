@@ -13,14 +13,14 @@ from ddg.convergence_tools import (edge_ball_lengths, flip_edges, triangle_quadr
 @pytest.mark.parametrize("degree", [1, 2, 4])
 def test_quadrature_is_exact_for_its_degree(degree):
     lam, w = triangle_quadrature(degree)
-    assert np.isclose(w.sum(), 1) and np.allclose(lam.sum(axis=1), 1)
+    assert np.isclose(w.sum(), 1, rtol=5e-14, atol=0) and np.allclose(lam.sum(axis=1), 1, rtol=5e-14, atol=0)
     # ∫_T x^a y^b over the reference triangle (0,0),(1,0),(0,1) = a! b! / (a + b + 2)!, area 1/2
     from math import factorial
     for a in range(degree + 1):
         for b in range(degree + 1 - a):
             x, y = lam[:, 1], lam[:, 2]
             exact = factorial(a) * factorial(b) / factorial(a + b + 2)
-            assert np.isclose(0.5 * w @ (x**a * y**b), exact, rtol=1e-10, atol=1e-14)
+            assert np.isclose(0.5 * w @ (x**a * y**b), exact, rtol=1e-13, atol=0)
 
 
 def test_quadrature_rejects_unknown_degree():
@@ -34,8 +34,8 @@ def test_weak_functional_of_the_sphere_and_its_convergence():
         V, F = ddg.icosphere(s)
         e = weak_mean_curvature_error(V, F, ddg.Sphere())
         # <H|phi_i> sums to ∫_S 2 n da = 0; <H_h|phi_i> = -(L_w x)_i
-        assert np.abs(e["H"].sum(axis=0)).max() < 1e-10
-        assert np.allclose(e["Hh"], 2 * ddg.mean_curvature_normal(V, F, integrated=True))
+        assert np.abs(e["H"].sum(axis=0)).max() < 1e-13
+        assert np.allclose(e["Hh"], 2 * ddg.mean_curvature_normal(V, F, integrated=True), rtol=0, atol=2e-14)
         # ∫_S <H n, x> = 2 |S| = 8π (Minkowski), with x = Σ x_i φ_i∘Φ up to O(h²)
         errs.append(e["norm"])
     assert errs[0] > errs[1] > errs[2]
@@ -58,7 +58,7 @@ def test_weak_functional_on_the_open_cylinder_uses_interior_vertices():
     boundary = ddg.Topology(F).is_boundary_vertex
     assert (e["f"][boundary] == 0).all() and not e["free"][boundary].any()
     e2 = weak_mean_curvature_error(V, F, ddg.Cylinder(), dirichlet=np.zeros(len(V), bool) | boundary)
-    assert np.isclose(e["norm"], e2["norm"])
+    assert np.isclose(e["norm"], e2["norm"], rtol=5e-14, atol=0)
     with pytest.raises(ValueError, match="shape"):
         weak_mean_curvature_error(V, F, ddg.Cylinder(), dirichlet=np.zeros(3, bool))
 
@@ -98,6 +98,6 @@ def test_edge_ball_lengths():
     V = np.array([[-2.0, 0, 0], [2, 0, 0], [0, 0.6, 0], [0, 0.6, 1], [5, 5, 5], [6, 5, 5],
                   [0.1, 0, 0], [0.2, 0, 0]])
     got = edge_ball_lengths(V, [[0, 1], [2, 3], [4, 5], [6, 7]], [0, 0, 0], 1.0)
-    assert np.allclose(got, [2.0, 0.8, 0.0, 0.1])
+    assert np.allclose(got, [2.0, 0.8, 0.0, 0.1], rtol=0, atol=5e-14)
     with pytest.raises(ValueError, match="radius"):
         edge_ball_lengths(V, [[0, 1]], [0, 0, 0], 0.0)

@@ -122,4 +122,5 @@ def test_weak_mean_curvature_is_exact_on_inscribed_spheres():
     # <-(1/2) L_w x, x_i> = Voronoi area for every mesh inscribed in the unit sphere
     for V, F in (ddg.icosphere(3), _sphere_jitter(3, 0.2, 4)):
         HnI = ddg.mean_curvature_normal(V, F, integrated=True)
-        assert np.allclose(np.einsum("vi,vi->v", HnI, V), ddg.vertex_areas(V, F, "voronoi"), atol=1e-14)
+        assert np.allclose(np.einsum("vi,vi->v", HnI, V), ddg.vertex_areas(V, F, "voronoi"),
+                           atol=0, rtol=5e-12)

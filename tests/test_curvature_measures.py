@@ -44,18 +44,20 @@ def test_cube_by_hand(flip):
     is_cube_edge = np.isclose(l, 1.0)
     # 12 cube edges of pi/2, 6 flat diagonals
     H_E = cm.edge_mean_curvature(V, F)
-    assert np.allclose(H_E[is_cube_edge], np.pi / 4) and np.allclose(H_E[~is_cube_edge], 0)
+    assert np.allclose(H_E[is_cube_edge], np.pi / 4, rtol=5e-14, atol=0)
+    assert np.allclose(H_E[~is_cube_edge], 0, rtol=0, atol=1e-15)
     C = cm.edge_curvature_tensors(V, F)
-    assert np.allclose(np.linalg.eigvalsh(C[is_cube_edge]), [0, 0, np.pi / 2])
+    assert np.allclose(np.linalg.eigvalsh(C[is_cube_edge]), [0, 0, np.pi / 2], rtol=0, atol=5e-14)
     # every cube corner: C(v) = (pi/2)(I - n n^T) with n = (x - c)/|x - c|  (mixed area 3/4)
-    assert np.allclose(ddg.vertex_areas(V, F), 0.75)
+    assert np.allclose(ddg.vertex_areas(V, F), 0.75, rtol=5e-14, atol=0)
     Cv = cm.vertex_curvature_tensors(V, F)
     n = (V - 0.5) / np.linalg.norm(V - 0.5, axis=1, keepdims=True)
     want = np.pi / 2 * (np.eye(3) - n[:, :, None] * n[:, None, :])
-    assert np.allclose(Cv, want, atol=1e-14)
+    assert np.allclose(Cv, want, atol=0, rtol=5e-14)
     kmin, kmax, dmin, dmax = cm.principal_curvatures_from_tensors(V, F)
-    assert np.allclose(kmin, np.pi / 2) and np.allclose(kmax, np.pi / 2)
-    assert np.allclose(cm.vertex_mean_curvature(V, F), np.pi / 2)
+    assert np.allclose(kmin, np.pi / 2, rtol=5e-14, atol=0)
+    assert np.allclose(kmax, np.pi / 2, rtol=5e-14, atol=0)
+    assert np.allclose(cm.vertex_mean_curvature(V, F), np.pi / 2, rtol=5e-14, atol=0)
     assert topo.n_edges == 18
 
 
@@ -63,19 +65,19 @@ def test_tetrahedron_by_hand():
     V, F = ddg.tetrahedron()
     l = np.sqrt(8 / 3)
     phi = np.pi - np.arccos(1 / 3)                       # exterior angle 109.47°
-    assert np.allclose(ddg.edge_lengths(V, F), l)
-    assert np.allclose(cm.edge_mean_curvature(V, F), 0.5 * phi * l)
+    assert np.allclose(ddg.edge_lengths(V, F), l, rtol=5e-14, atol=0)
+    assert np.allclose(cm.edge_mean_curvature(V, F), 0.5 * phi * l, rtol=5e-14, atol=0)
     vol = 8 / (9 * np.sqrt(3))                           # regular tetrahedron, circumradius 1
     area = 4 * np.sqrt(3) / 4 * l**2
-    assert np.isclose(cm.enclosed_volume(V, F), vol)
+    assert np.isclose(cm.enclosed_volume(V, F), vol, rtol=5e-14, atol=0)
     eps = 0.25
     want = vol + eps * area + eps**2 * 3 * phi * l + 4 / 3 * np.pi * eps**3
-    assert np.isclose(cm.offset_volume_convex_polytope(V, F, eps), want, rtol=1e-14)
+    assert np.isclose(cm.offset_volume_convex_polytope(V, F, eps), want, rtol=1e-14, atol=0)
     # the triangle operator of a face with three equal bending edges is umbilic
     S = cm.triangle_shape_operators(V, F, frame="ambient")
     ev = np.linalg.eigvalsh(S)
     k = np.sin(phi / 2) * l * 3 / (2 * ddg.face_areas(V, F)[0])  # tr S / 2 per tangent direction
-    assert np.allclose(ev[:, 0], 0, atol=1e-13) and np.allclose(ev[:, 1:], k)
+    assert np.allclose(ev[:, 0], 0, atol=5e-14, rtol=0) and np.allclose(ev[:, 1:], k, rtol=5e-14, atol=0)
 
 
 def test_cylinder_principal_curvatures_and_directions():
@@ -86,19 +88,19 @@ def test_cylinder_principal_curvatures_and_directions():
     # the exact value on this mesh: two vertical edges with phi = 2 pi / n, cell area chord * h
     n, h = 64, 2.0 / 8
     exact = 2 * (2 * np.pi / n) * h / 2 / (2 * r * np.sin(np.pi / n) * h)
-    assert np.allclose(kmax[inner], exact, rtol=1e-12)
+    assert np.allclose(kmax[inner], exact, rtol=1e-12, atol=0)
     assert abs(exact - 1 / r) < 1e-3 / r
-    assert np.allclose(kmin[inner], 0, atol=1e-12)
+    assert np.allclose(kmin[inner], 0, atol=1e-15, rtol=0)
     # kappa_max across the axis (horizontal, tangent to the circle), kappa_min along the axis
-    assert np.allclose(np.abs(dmin[inner, 2]), 1, atol=1e-12)
+    assert np.allclose(np.abs(dmin[inner, 2]), 1, atol=0, rtol=5e-14)
     tangent = np.column_stack([-V[:, 1], V[:, 0], np.zeros(len(V))]) / r
-    assert np.allclose(np.abs(np.einsum("vi,vi->v", dmax, tangent))[inner], 1, atol=1e-3)
-    assert np.allclose(np.einsum("vi,vi->v", dmin, dmax), 0, atol=1e-12)
+    assert np.allclose(np.abs(np.einsum("vi,vi->v", dmax, tangent))[inner], 1, atol=0, rtol=5e-14)
+    assert np.allclose(np.einsum("vi,vi->v", dmin, dmax), 0, atol=1e-15, rtol=0)
     # the triangle-averaged operator is exact on this mesh: one bending edge per face
     S = cm.triangle_shape_operators(V, F, frame="ambient")
     ev = np.linalg.eigvalsh(S)
     tri_k = 2 * np.sin(np.pi / n) / (2 * r * np.sin(np.pi / n))  # = 1/r
-    assert np.allclose(ev[:, 2], tri_k) and np.allclose(ev[:, :2], 0, atol=1e-12)
+    assert np.allclose(ev[:, 2], tri_k, rtol=5e-12, atol=0) and np.allclose(ev[:, :2], 0, atol=5e-14, rtol=0)
 
 
 def test_cohen_steiner_orientation():
@@ -111,7 +113,8 @@ def test_cohen_steiner_orientation():
     e = d / np.linalg.norm(d, axis=1, keepdims=True)
     N = cm.edge_normals(V, F)
     csm = beta[:, None, None] * e[:, :, None] * e[:, None, :]
-    assert np.allclose(C + csm, beta[:, None, None] * (np.eye(3) - N[:, :, None] * N[:, None, :]))
+    assert np.allclose(C + csm, beta[:, None, None] * (np.eye(3) - N[:, :, None] * N[:, None, :]),
+                       rtol=0, atol=5e-14)
 
 
 # --------------------------------------------------------------------------------------
@@ -134,30 +137,31 @@ def test_identities(name, V, F):
     # Theta_E: the angle from a to b around E, i.e. between the faces measured outside the body
     Theta = np.mod(np.arctan2(np.einsum("ei,ei->e", np.cross(a, b), Eh), np.einsum("ei,ei->e", a, b)),
                    2 * np.pi)
-    assert np.allclose(Theta - np.pi, phi[inner], atol=1e-12)
+    assert np.allclose(Theta - np.pi, phi[inner], atol=1e-13, rtol=0)
     H_E = cm.edge_mean_curvature(V, F)
-    assert np.allclose(2 * H_E[inner], (Theta - np.pi) * l[inner])
+    assert np.allclose(2 * H_E[inner], (Theta - np.pi) * l[inner], rtol=0, atol=1e-13)
     assert np.all(H_E[topo.is_boundary_edge] == 0)
     # trace of the vertex tensor = 2 H_v (edge-based), and C(v) symmetric
     Cv = cm.vertex_curvature_tensors(V, F)
-    assert np.allclose(np.trace(Cv, axis1=1, axis2=2), 2 * cm.vertex_mean_curvature(V, F))
-    assert np.allclose(Cv, np.swapaxes(Cv, 1, 2))
-    assert np.isclose(cm.vertex_mean_curvature(V, F, integrated=True).sum(), H_E.sum())
+    assert np.allclose(np.trace(Cv, axis1=1, axis2=2), 2 * cm.vertex_mean_curvature(V, F), rtol=0, atol=2e-13)
+    assert np.allclose(Cv, np.swapaxes(Cv, 1, 2), rtol=0, atol=1e-13)
+    assert np.isclose(cm.vertex_mean_curvature(V, F, integrated=True).sum(), H_E.sum(), rtol=0, atol=2e-12)
     # triangle operator: trace = closed form, ambient version kills the normal
     S = cm.triangle_shape_operators(V, F)
     closed = -(np.cos((np.pi + phi[topo.face_edges]) / 2) * ddg.face_edge_lengths(V, F)).sum(1) \
         / ddg.face_areas(V, F)
-    assert np.allclose(np.trace(S, axis1=1, axis2=2), closed)
-    assert np.allclose(2 * cm.triangle_mean_curvature(V, F), closed)
+    assert np.allclose(np.trace(S, axis1=1, axis2=2), closed, rtol=0, atol=5e-12)
+    assert np.allclose(2 * cm.triangle_mean_curvature(V, F), closed, rtol=0, atol=5e-12)
     S3 = cm.triangle_shape_operators(V, F, frame="ambient")
-    assert np.allclose(np.einsum("fij,fj->fi", S3, Nf), 0, atol=1e-10)
+    assert np.allclose(np.einsum("fij,fj->fi", S3, Nf), 0, atol=1e-13, rtol=0)
     # Crouzeix-Raviart: -1/2 L_cr applied to the midpoints on interior edges
     L, M = ddg.crouzeix_raviart_laplacian(V, F)
     mid = 0.5 * (V[i] + V[j])
     HN = cm.crouzeix_raviart_mean_curvature(V, F, integrated=True)
-    assert np.allclose((-0.5 * (L @ mid))[inner], HN[inner], atol=1e-12)
+    assert np.allclose((-0.5 * (L @ mid))[inner], HN[inner], atol=5e-13, rtol=0)
     assert np.all(HN[topo.is_boundary_edge] == 0)
-    assert np.allclose(cm.crouzeix_raviart_mean_curvature(V, F), HN / M.diagonal()[:, None])
+    assert np.allclose(cm.crouzeix_raviart_mean_curvature(V, F), HN / M.diagonal()[:, None],
+                       rtol=0, atol=2e-13)
 
 
 def test_ambient_and_parametric_eigenvalues_agree():
@@ -165,11 +169,12 @@ def test_ambient_and_parametric_eigenvalues_agree():
     S = cm.triangle_shape_operators(V, F)
     S3 = cm.triangle_shape_operators(V, F, frame="ambient")
     N = ddg.face_normals(V, F)
-    assert np.allclose(np.einsum("fi,fij,fj->f", N, S3, N), 0, atol=1e-12)
+    assert np.allclose(np.einsum("fi,fij,fj->f", N, S3, N), 0, atol=5e-14, rtol=0)
     ev2 = np.sort(np.linalg.eigvals(S).real, axis=1)
     ev3 = np.array([np.linalg.eigvalsh(_tangent_block(S3[f], N[f])) for f in range(len(F))])
-    assert np.allclose(ev2, ev3)
-    assert np.allclose(np.linalg.eigvals(S).imag, 0)      # G^-1 H is similar to a symmetric matrix
+    assert np.allclose(ev2, ev3, rtol=0, atol=5e-13)
+    assert np.allclose(np.linalg.eigvals(S).imag, 0,
+                       rtol=0, atol=1e-15)      # G^-1 H is similar to a symmetric matrix
 
 
 def _tangent_block(S3, n):
@@ -189,7 +194,7 @@ def test_sphere_values():
     HN = cm.crouzeix_raviart_mean_curvature(V, F)
     mid = V[ddg.Topology(F).edges].mean(axis=1)
     n = mid / np.linalg.norm(mid, axis=1, keepdims=True)
-    assert np.allclose(np.cross(HN, cm.edge_normals(V, F)), 0, atol=1e-12)   # along N_E
+    assert np.allclose(np.cross(HN, cm.edge_normals(V, F)), 0, atol=5e-14, rtol=0)   # along N_E
     cosang = np.einsum("ei,ei->e", HN, n) / np.linalg.norm(HN, axis=1)
     assert cosang.min() > np.cos(np.radians(0.5))                              # nearly radial
     assert (np.einsum("ei,ei->e", HN, n) > 0.7).all()
@@ -241,8 +246,8 @@ def test_convex_hull_mesh_orientation():
     assert (ddg.dihedral_angles(V, F, signed=True) > -1e-12).all()
     assert cm.enclosed_volume(V, F) > 0
     from scipy.spatial import ConvexHull
-    assert np.isclose(cm.enclosed_volume(V, F), ConvexHull(V).volume)
-    assert np.isclose(ddg.angle_defect(V, F).sum(), 4 * np.pi)
+    assert np.isclose(cm.enclosed_volume(V, F), ConvexHull(V).volume, rtol=5e-14, atol=0)
+    assert np.isclose(ddg.angle_defect(V, F).sum(), 4 * np.pi, rtol=1e-13, atol=0)
 
 
 # --------------------------------------------------------------------------------------
@@ -256,32 +261,39 @@ def test_rigid_motion_and_scaling(rng):
         W = s * V @ Q.T + [0.3, -1.0, 2.0]
         # pointwise quantities scale like 1/s: compare s * f(W) with f(V) (flat edges carry
         # rounding noise of size 1e-16 / s after the translation)
-        assert np.allclose(cm.edge_mean_curvature(W, F) / s, cm.edge_mean_curvature(V, F))
-        assert np.allclose(s * cm.vertex_mean_curvature(W, F), cm.vertex_mean_curvature(V, F))
+        assert np.allclose(cm.edge_mean_curvature(W, F) / s, cm.edge_mean_curvature(V, F), rtol=0, atol=5e-11)
+        assert np.allclose(s * cm.vertex_mean_curvature(W, F), cm.vertex_mean_curvature(V, F),
+                           rtol=0, atol=1e-9)
         assert np.allclose(s * cm.vertex_curvature_tensors(W, F),
-                           Q @ cm.vertex_curvature_tensors(V, F) @ Q.T)
+                           Q @ cm.vertex_curvature_tensors(V, F) @ Q.T, rtol=0, atol=2e-9)
         k0 = cm.principal_curvatures_from_tensors(V, F)
         k1 = cm.principal_curvatures_from_tensors(W, F)
-        assert np.allclose(s * k1[0], k0[0]) and np.allclose(s * k1[1], k0[1])
-        assert np.allclose(np.abs(np.einsum("vi,vi->v", k1[3], k0[3] @ Q.T)), 1, atol=1e-8)
+        assert np.allclose(s * k1[0], k0[0], rtol=0, atol=2e-9)
+        assert np.allclose(s * k1[1], k0[1], rtol=5e-10, atol=0)
+        assert np.allclose(np.abs(np.einsum("vi,vi->v", k1[3], k0[3] @ Q.T)), 1, atol=0, rtol=1e-13)
         assert np.allclose(s * cm.triangle_shape_operators(W, F, "ambient"),
-                           Q @ cm.triangle_shape_operators(V, F, "ambient") @ Q.T)
-        assert np.allclose(s * cm.triangle_shape_operators(W, F), cm.triangle_shape_operators(V, F))
+                           Q @ cm.triangle_shape_operators(V, F, "ambient") @ Q.T, rtol=0, atol=2e-9)
+        assert np.allclose(s * cm.triangle_shape_operators(W, F), cm.triangle_shape_operators(V, F),
+                           rtol=0, atol=5e-9)
         assert np.allclose(s * cm.crouzeix_raviart_mean_curvature(W, F),
-                           cm.crouzeix_raviart_mean_curvature(V, F) @ Q.T)
-        assert np.allclose(cm.circumradius_to_shortest_edge(W, F), cm.circumradius_to_shortest_edge(V, F))
+                           cm.crouzeix_raviart_mean_curvature(V, F) @ Q.T, rtol=0, atol=2e-9)
+        assert np.allclose(cm.circumradius_to_shortest_edge(W, F), cm.circumradius_to_shortest_edge(V, F),
+                           rtol=2e-10, atol=0)
     P, G = random_hull(4)
     v = cm.offset_volume_convex_polytope(P, G, 0.2)
-    assert np.isclose(cm.offset_volume_convex_polytope(3 * P @ Q.T + 1.0, G, 0.6), 27 * v)
+    assert np.isclose(cm.offset_volume_convex_polytope(3 * P @ Q.T + 1.0, G, 0.6), 27 * v, rtol=5e-14, atol=0)
 
 
 def test_orientation_reversal_flips_mean_curvature():
     V, F = ddg.icosphere(2)
     Fr = F[:, [0, 2, 1]]
-    assert np.allclose(cm.edge_mean_curvature(V, Fr), -cm.edge_mean_curvature(V, F))  # same edge order
-    assert np.allclose(cm.triangle_mean_curvature(V, Fr), -cm.triangle_mean_curvature(V, F))
+    assert np.allclose(cm.edge_mean_curvature(V, Fr), -cm.edge_mean_curvature(V, F),
+                       rtol=5e-14, atol=0)  # same edge order
+    assert np.allclose(cm.triangle_mean_curvature(V, Fr), -cm.triangle_mean_curvature(V, F),
+                       rtol=2e-13, atol=0)
     # the CR vector H N does not change: both H and N flip
-    assert np.allclose(cm.crouzeix_raviart_mean_curvature(V, Fr), cm.crouzeix_raviart_mean_curvature(V, F))
+    assert np.allclose(cm.crouzeix_raviart_mean_curvature(V, Fr), cm.crouzeix_raviart_mean_curvature(V, F),
+                       rtol=0, atol=5e-14)
 
 
 # --------------------------------------------------------------------------------------
@@ -296,13 +308,15 @@ def test_quality_measures():
     V = np.vstack([eq, right + 2, needle + 4, cap + 6])
     F = np.arange(12).reshape(4, 3)
     rho = cm.circumradius_to_shortest_edge(V, F)
-    assert np.isclose(rho[0], 1 / np.sqrt(3)) and np.isclose(rho[1], np.sqrt(2) / 2)
+    assert np.isclose(rho[0], 1 / np.sqrt(3), rtol=5e-14, atol=0)
+    assert np.isclose(rho[1], np.sqrt(2) / 2, rtol=5e-14, atol=0)
     theta = ddg.corner_angles(V, F)
-    assert np.allclose(rho, 1 / (2 * np.sin(theta.min(axis=1))))
+    assert np.allclose(rho, 1 / (2 * np.sin(theta.min(axis=1))), rtol=5e-14, atol=0)
     assert cm.classify_triangles(V, F).tolist() == ["good", "good", "needle", "cap"]
     st = cm.angle_statistics(V, F)
-    assert np.isclose(st["max"], np.degrees(theta.max())) and np.isclose(st["obtuse"], 0.25)
-    assert np.isclose(st["rho_max"], rho.max())
+    assert np.isclose(st["max"], np.degrees(theta.max()), rtol=5e-14, atol=0)
+    assert np.isclose(st["obtuse"], 0.25, rtol=5e-14, atol=0)
+    assert np.isclose(st["rho_max"], rho.max(), rtol=5e-14, atol=0)
     assert rho.min() >= 1 / np.sqrt(3) - 1e-15
     Vi, Fi = ddg.icosphere(3)
     assert (cm.classify_triangles(Vi, Fi) == "good").all()

@@ -39,7 +39,7 @@ def test_total_bytes_matches_per_vertex_on_closed_mesh():
         total = cost.total_bytes(topo.n_vertices, topo.n_faces, topo.n_edges)
         exact = cost.bytes_per_vertex(topo.n_faces / topo.n_vertices,
                                       topo.n_edges / topo.n_vertices) * topo.n_vertices
-        assert total == pytest.approx(exact)
+        assert total == pytest.approx(exact, rel=5e-14, abs=0)
         assert total / topo.n_vertices == pytest.approx(cost.bytes_per_vertex(), rel=1e-3)
 
 

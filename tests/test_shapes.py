@@ -14,25 +14,25 @@ def test_platonic_solids():
                                    (ddg.icosahedron, 12, 20, None)]:
         V, F = ctor()
         assert V.shape == (n, 3) and F.shape == (m, 3)
-        assert np.allclose(np.linalg.norm(V, axis=1), 1)
+        assert np.allclose(np.linalg.norm(V, axis=1), 1, rtol=5e-14, atol=0)
         L = ddg.edge_lengths(V, F)
-        assert np.allclose(L, L[0])  # regular: all edges equal
+        assert np.allclose(L, L[0], rtol=5e-14, atol=0)  # regular: all edges equal
         if edge_angle is not None:  # angle subtended at the centre by an edge
-            assert np.allclose(2 * np.arcsin(L / 2), edge_angle)
+            assert np.allclose(2 * np.arcsin(L / 2), edge_angle, rtol=5e-14, atol=0)
 
 
 @pytest.mark.parametrize("s", [0, 1, 2, 4])
 def test_icosphere_counts_and_radius(s):
     V, F = ddg.icosphere(s, radius=2.5)
     assert len(F) == 20 * 4**s and len(V) == 10 * 4**s + 2
-    assert np.allclose(np.linalg.norm(V, axis=1), 2.5)
+    assert np.allclose(np.linalg.norm(V, axis=1), 2.5, rtol=5e-14, atol=0)
     ddg.validate_mesh(V, F, closed=True)
 
 
 def test_uv_sphere():
     V, F = ddg.uv_sphere(6, 9, radius=0.5)
     assert len(V) == 5 * 9 + 2 and len(F) == 2 * 9 * 5
-    assert np.allclose(np.linalg.norm(V, axis=1), 0.5)
+    assert np.allclose(np.linalg.norm(V, axis=1), 0.5, rtol=5e-14, atol=0)
     ddg.validate_mesh(V, F, closed=True)
     assert ddg.Topology(F).valence[[0, -1]].tolist() == [9, 9]
 
@@ -47,10 +47,10 @@ def test_torus_samples_both_representations():
     R, r = 1.3, 0.5
     V, F = ddg.torus(R, r, 30, 14)
     T = ddg.Torus(R, r)
-    assert np.abs(T.implicit(V)).max() < 1e-12
-    assert np.allclose(T.project(V), V)
+    assert np.abs(T.implicit(V)).max() < 5e-13
+    assert np.allclose(T.project(V), V, rtol=0, atol=5e-14)
     theta, phi = T.angles(V)
-    assert np.allclose(T.point(theta, phi), V)
+    assert np.allclose(T.point(theta, phi), V, rtol=0, atol=5e-14)
     ddg.validate_mesh(V, F, closed=True)
     # outward normals of the mesh agree with the exact normal field to O(h^2)
     N = ddg.vertex_normals(V, F, "angle")
@@ -63,34 +63,37 @@ def test_exact_curvatures_of_the_analytic_surfaces():
     P = ddg.icosphere(1)[0] * 3.0
     S = ddg.Sphere(3.0)
     k1, k2 = S.principal_curvatures(P)
-    assert np.allclose([k1, k2], 1 / 3)
-    assert np.allclose(S.mean_curvature(P), 1 / 3) and np.allclose(S.gaussian_curvature(P), 1 / 9)
-    assert np.allclose(S.normal(P), P / 3) and S.area == pytest.approx(36 * np.pi)
+    assert np.allclose([k1, k2], 1 / 3, rtol=5e-14, atol=0)
+    assert np.allclose(S.mean_curvature(P), 1 / 3, rtol=5e-14, atol=0)
+    assert np.allclose(S.gaussian_curvature(P), 1 / 9, rtol=5e-14, atol=0)
+    assert np.allclose(S.normal(P), P / 3, rtol=0, atol=5e-14)
+    assert S.area == pytest.approx(36 * np.pi, rel=5e-14, abs=0)
     T = ddg.Torus(2.0, 0.5)
     outer, inner, top = T.point(0, 0)[None], T.point(np.pi, 0)[None], T.point(np.pi / 2, 0)[None]
-    assert T.gaussian_curvature(outer)[0] == pytest.approx(1 / (0.5 * 2.5))
-    assert T.gaussian_curvature(inner)[0] == pytest.approx(-1 / (0.5 * 1.5))
+    assert T.gaussian_curvature(outer)[0] == pytest.approx(1 / (0.5 * 2.5), rel=5e-14, abs=0)
+    assert T.gaussian_curvature(inner)[0] == pytest.approx(-1 / (0.5 * 1.5), rel=5e-14, abs=0)
     assert T.gaussian_curvature(top)[0] == pytest.approx(0, abs=1e-15)
     kmin, kmax = T.principal_curvatures(inner)
-    assert (kmin[0], kmax[0]) == pytest.approx((-1 / 1.5, 2.0))
-    assert T.mean_curvature(outer)[0] == pytest.approx(0.5 * (2 + 1 / 2.5))
+    assert (kmin[0], kmax[0]) == pytest.approx((-1 / 1.5, 2.0), rel=5e-14, abs=0)
+    assert T.mean_curvature(outer)[0] == pytest.approx(0.5 * (2 + 1 / 2.5), rel=5e-14, abs=0)
     C = ddg.Cylinder(2.0)
     Pc = np.array([[2.0, 0, 5], [0, -2, 1]])
-    assert np.allclose(C.normal(Pc), [[1, 0, 0], [0, -1, 0]])
-    assert np.allclose(C.mean_curvature(Pc), 0.25) and np.allclose(C.gaussian_curvature(Pc), 0)
-    assert np.allclose(C.project(Pc * [2, 2, 1]), Pc)
+    assert np.allclose(C.normal(Pc), [[1, 0, 0], [0, -1, 0]], rtol=0, atol=5e-14)
+    assert np.allclose(C.mean_curvature(Pc), 0.25, rtol=5e-14, atol=0)
+    assert np.allclose(C.gaussian_curvature(Pc), 0, rtol=0, atol=1e-15)
+    assert np.allclose(C.project(Pc * [2, 2, 1]), Pc, rtol=0, atol=2e-13)
     # Gauss-Bonnet for the torus: the integral of K vanishes (trapezoidal rule is exact here)
     th = np.linspace(0, 2 * np.pi, 64, endpoint=False)
     P = T.point(th, np.zeros_like(th))
     dA = T.r * (T.R + T.r * np.cos(th)) * (2 * np.pi / 64) * 2 * np.pi
-    assert abs(np.sum(T.gaussian_curvature(P) * dA)) < 1e-12
+    assert abs(np.sum(T.gaussian_curvature(P) * dA)) < 5e-13
 
 
 @pytest.mark.parametrize("diagonal", ["regular", "alternating", "random"])
 def test_cylinder(diagonal):
     V, F = ddg.cylinder(10, 4, radius=2.0, height=3.0, diagonal=diagonal, seed=0)
     ddg.validate_mesh(V, F)
-    assert np.allclose(np.hypot(V[:, 0], V[:, 1]), 2.0)
+    assert np.allclose(np.hypot(V[:, 0], V[:, 1]), 2.0, rtol=5e-14, atol=0)
     assert V[:, 2].min() == 0 and V[:, 2].max() == 3.0
     N = ddg.face_normals(V, F)
     centroid_dir = V[F].mean(axis=1) * [1, 1, 0]
@@ -107,8 +110,8 @@ def test_alternating_cylinder_has_valences_4_and_8():
 def test_grid(kind):
     V, F = ddg.grid(7, 5, kind, seed=3, size=(2.0, 1.0))
     ddg.validate_mesh(V, F)
-    assert np.allclose(ddg.face_normals(V, F), [0, 0, 1])
-    assert ddg.surface_area(V, F) == pytest.approx(2.0)
+    assert np.allclose(ddg.face_normals(V, F), [0, 0, 1], rtol=0, atol=5e-14)
+    assert ddg.surface_area(V, F) == pytest.approx(2.0, rel=5e-14, abs=0)
     assert V[:, 0].min() == 0 and V[:, 0].max() == 2.0 and V[:, 1].max() == 1.0
     if kind != "delaunay":
         assert len(V) == 8 * 6 and len(F) == 2 * 7 * 5
@@ -145,9 +148,9 @@ def test_schwarz_lantern_area_and_congruent_triangles(m, n):
     assert len(V) == (m + 1) * n and len(F) == 2 * m * n
     ddg.validate_mesh(V, F)
     A = ddg.face_areas(V, F)
-    assert np.allclose(A, A[0], rtol=1e-12)  # all triangles congruent
-    assert A.sum() == pytest.approx(lantern_area_closed_form(m, n), rel=1e-12)
-    assert np.allclose(np.hypot(V[:, 0], V[:, 1]), 1)
+    assert np.allclose(A, A[0], rtol=1e-12, atol=0)  # all triangles congruent
+    assert A.sum() == pytest.approx(lantern_area_closed_form(m, n), rel=1e-13, abs=0)
+    assert np.allclose(np.hypot(V[:, 0], V[:, 1]), 1, rtol=5e-14, atol=0)
 
 
 def test_schwarz_lantern_numbers_of_the_lecture():
@@ -163,7 +166,7 @@ def test_schwarz_lantern_rings_are_staggered():
     V, F = ddg.schwarz_lantern(3, 6)
     u = np.arctan2(V[:, 1], V[:, 0]).reshape(4, 6)
     du = np.mod(u[1] - u[0], 2 * np.pi)
-    assert np.allclose(du, np.pi / 6)
+    assert np.allclose(du, np.pi / 6, rtol=2e-13, atol=0)
 
 
 @pytest.mark.parametrize("n", [2, 3, 6, 10])
@@ -172,11 +175,11 @@ def test_criss_cross_cylinder(n):
     ddg.validate_mesh(V, F)
     h = 2 * np.sin(np.pi / (2 * n))
     t = ddg.Topology(F)
-    assert np.allclose(ddg.edge_lengths(V, F)[ddg.edge_lengths(V, F) < 1.2 * h], h)
+    assert np.allclose(ddg.edge_lengths(V, F)[ddg.edge_lengths(V, F) < 1.2 * h], h, rtol=2e-13, atol=0)
     assert set(t.valence[~t.is_boundary_vertex]) == {4, 8}
     theta = np.sort(ddg.corner_angles(V, F), axis=1)
-    assert np.allclose(theta, [np.pi / 4, np.pi / 4, np.pi / 2])  # right isosceles
-    assert np.allclose(ddg.face_areas(V, F), h * h / 2)
+    assert np.allclose(theta, [np.pi / 4, np.pi / 4, np.pi / 2], rtol=5e-13, atol=0)  # right isosceles
+    assert np.allclose(ddg.face_areas(V, F), h * h / 2, rtol=5e-13, atol=0)
     assert V[:, 2].max() <= 2 * np.pi + 1e-12
     assert len(V) % (2 * n) == 0
 
@@ -190,7 +193,8 @@ def test_genus_surfaces():
         vol = np.einsum("ij,ij->i", V[F[:, 0]], np.cross(V[F[:, 1]], V[F[:, 2]])).sum() / 6
         assert vol > 0
     V, F = ddg.genus_surface(2, 0)
-    assert np.einsum("ij,ij->i", V[F[:, 0]], np.cross(V[F[:, 1]], V[F[:, 2]])).sum() / 6 == pytest.approx(13)
+    vol = np.einsum("ij,ij->i", V[F[:, 0]], np.cross(V[F[:, 1]], V[F[:, 2]])).sum() / 6
+    assert vol == pytest.approx(13, rel=5e-14, abs=0)
 
 
 @pytest.mark.parametrize("call", [

@@ -31,15 +31,21 @@ def test_fields_match_parametric_surface_evaluate(make):
     s = make()
     u, v = _params(s)
     got, want = surface_fields(s, u, v), s.evaluate(u, v)
-    for key in ("x", "n", "g", "h", "S", "K", "H", "k1", "k2", "dA"):
-        assert np.allclose(got[key], want[key], atol=1e-12), key
+    for key in ("x", "n", "g", "h", "S", "K", "H", "dA"):
+        assert np.allclose(got[key], want[key], rtol=0, atol=5e-13), key
+    # k1, k2 = H -+ sqrt(H^2 - K) numerically: at the umbilic points of the sphere H^2 - K is
+    # rounding noise (about eps H^2), whose square root is about sqrt(eps) H, so half the digits
+    # of the principal curvatures are lost there; elsewhere they agree to rounding
+    umbilic = 10 * np.sqrt(np.finfo(float).eps) * np.abs(want["H"]) if s.name == "sphere" else 0.0
+    for key in ("k1", "k2"):
+        assert (np.abs(got[key] - want[key]) <= 5e-13 + umbilic).all(), key
     # identities: n is a unit normal, S is self-adjoint w.r.t. g (g S = h symmetric), k1 <= k2
-    assert np.allclose(np.linalg.norm(got["n"], axis=-1), 1)
-    assert np.allclose(np.einsum("ski,sk->si", got["Dx"], got["n"]), 0, atol=1e-12)
+    assert np.allclose(np.linalg.norm(got["n"], axis=-1), 1, rtol=5e-14, atol=0)
+    assert np.allclose(np.einsum("ski,sk->si", got["Dx"], got["n"]), 0, atol=2e-14, rtol=0)
     gS = got["g"] @ got["S"]
-    assert np.allclose(gS, np.swapaxes(gS, -1, -2), atol=1e-12)
+    assert np.allclose(gS, np.swapaxes(gS, -1, -2), atol=5e-14, rtol=0)
     assert (got["k1"] <= got["k2"]).all()
-    assert np.allclose(got["k1"] * got["k2"], got["K"], atol=1e-10)
+    assert np.allclose(got["k1"] * got["k2"], got["K"], atol=1e-13, rtol=0)
 
 
 def test_ellipsoid_known_gaussian_curvature():
@@ -49,7 +55,7 @@ def test_ellipsoid_known_gaussian_curvature():
     f = surface_fields(s, u, v)
     x, y, z = f["x"].T
     K = 1 / (a * b * c * (x**2 / a**4 + y**2 / b**4 + z**2 / c**4)) ** 2
-    assert np.allclose(f["K"], K, rtol=1e-12)
+    assert np.allclose(f["K"], K, rtol=1e-13, atol=0)
 
 
 def test_broadcasting_and_scalar_input():
@@ -78,10 +84,10 @@ def test_areas_and_gauss_bonnet(scale):
     tor = surfaces.torus(scale, 0.4 * scale, simplify=False)
     assert np.isclose(integrate(sph), 4 * np.pi * scale**2, rtol=1e-12)
     assert np.isclose(integrate(tor), 4 * np.pi**2 * 0.4 * scale**2, rtol=1e-12)
-    assert np.isclose(integrate(sph, "K"), 4 * np.pi, rtol=1e-12)      # scale invariant
+    assert np.isclose(integrate(sph, "K"), 4 * np.pi, rtol=1e-12, atol=0)      # scale invariant
     assert abs(integrate(tor, "K")) < 1e-12
     assert np.isclose(integrate(surfaces.ellipsoid(scale, 0.8 * scale, 0.6 * scale), "K"),
-                      4 * np.pi, rtol=1e-10)
+                      4 * np.pi, rtol=1e-12, atol=0)
 
 
 def test_integrate_callable_subdomain_and_errors():
@@ -89,9 +95,9 @@ def test_integrate_callable_subdomain_and_errors():
     # spherical cap v <= alpha around the south pole: area 2 pi (1 - cos alpha)
     alpha = 0.7
     cap = integrate(s, n=(64, 32), domain=((0, 2 * np.pi), (0, alpha)))
-    assert np.isclose(cap, 2 * np.pi * (1 - np.cos(alpha)), rtol=1e-12)
+    assert np.isclose(cap, 2 * np.pi * (1 - np.cos(alpha)), rtol=1e-13, atol=0)
     # int z^2 dA = 4 pi / 3 on the unit sphere
-    assert np.isclose(integrate(s, lambda f, u, v: f["x"][..., 2] ** 2), 4 * np.pi / 3)
+    assert np.isclose(integrate(s, lambda f, u, v: f["x"][..., 2] ** 2), 4 * np.pi / 3, rtol=2e-12, atol=0)
     with pytest.raises(ValueError, match="positive"):
         integrate(s, n=0)
     with pytest.raises(ValueError, match="empty"):
@@ -108,8 +114,8 @@ def test_relative_shape_operator_plane_to_cylinder_and_associate_family():
     out = relative_shape_operator(surfaces.plane(simplify=False), bent,
                                   RNG.uniform(0, 3, 10), RNG.uniform(0, 1, 10))
     assert np.allclose(out["isometry_defect"], 0, atol=1e-15)
-    assert np.allclose(out["S_star"], np.diag([2.0, 0.0]))
-    assert np.allclose(out["S_rel"], -np.diag([2.0, 0.0]))
+    assert np.allclose(out["S_star"], np.diag([2.0, 0.0]), rtol=0, atol=5e-14)
+    assert np.allclose(out["S_rel"], -np.diag([2.0, 0.0]), rtol=0, atol=5e-14)
     # catenoid -> member t of the associate family: isometric, |S_rel| = 2|sin(t/2)| |S|
     cat = surfaces.catenoid(simplify=False)
     uu, vv = RNG.uniform(0, 6, 10), RNG.uniform(-1, 1, 10)
@@ -119,7 +125,7 @@ def test_relative_shape_operator_plane_to_cylinder_and_associate_family():
         f = surface_fields(cat, uu, vv)
         # norm in a g-orthonormal frame: |A|^2 = tr(A A) for g-self-adjoint A
         nrm = lambda A: np.sqrt(np.einsum("sij,sji->s", A, A))  # noqa: E731
-        assert np.allclose(nrm(out["S_rel"]), 2 * abs(np.sin(t / 2)) * nrm(f["S"]))
+        assert np.allclose(nrm(out["S_rel"]), 2 * abs(np.sin(t / 2)) * nrm(f["S"]), rtol=0, atol=5e-14)
     with pytest.raises(ValueError, match="same parameter symbols"):
         a, b = sp.symbols("a b", real=True)
         other = surfaces.ParametricSurface((a, b, 0 * a), a, b, simplify=False)
