@@ -40,7 +40,8 @@ module                           chapter
 Everything listed in ``__all__`` is importable from ``ddg`` directly. The innermost loops
 over faces (areas, normals, corner angles, the cotan assembly) are compiled with Numba in
 the private module ``ddg._kernels``; the public functions check their input first.
-Large meshes use ``DDG_NUM_THREADS`` threads (default: the number of cores, at most 8).
+Large meshes use ``DDG_NUM_THREADS`` threads (default: the number of cores, at most 8); the
+variable is read once, at the first call that uses threads.
 """
 
 from .cells import (

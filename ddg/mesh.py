@@ -363,6 +363,8 @@ class MeshReport:
             items = getattr(self, name)
             if len(items):
                 out.append(f"{len(items)} {text}: {_listing(items)}")
+                if name == "unreferenced_vertices":
+                    out[-1] += " (drop them with ddg.remove_unreferenced_vertices(V, F))"
         return out
 
     @property
@@ -734,7 +736,9 @@ class Topology:
         edge_he[one, 1] = np.where(s_fwd, -1, hs)
         deg = np.bincount(F.reshape(-1), minlength=n)
         if not deg.all():
-            raise MeshError(f"unreferenced vertices: {_listing(np.flatnonzero(deg == 0))}")
+            raise MeshError(f"unreferenced vertices: {_listing(np.flatnonzero(deg == 0))} "
+                            f"(drop them with ddg.remove_unreferenced_vertices(V, F), which "
+                            f"also returns the map from old to new vertex indices)")
         # one outgoing halfedge per vertex; boundary vertices take their boundary one
         vh = np.empty(n, dtype=np.int64)
         base = 3 * np.arange(m)

@@ -109,7 +109,7 @@ def test_two_tetrahedra_sharing_a_vertex_is_nonmanifold():
 
 def test_unreferenced_vertex_error_warning_ignore():
     V = np.vstack([SQUARE_V, [[5.0, 5, 5]]])
-    with pytest.raises(ddg.MeshError, match=r"unreferenced vertices: 4"):
+    with pytest.raises(ddg.MeshError, match=r"unreferenced vertices: 4.*remove_unreferenced_vertices"):
         ddg.validate_mesh(V, SQUARE_F)
     with pytest.warns(UserWarning, match=r"unreferenced vertices: 4"):
         ddg.validate_mesh(V, SQUARE_F, unreferenced="warn")
@@ -118,7 +118,7 @@ def test_unreferenced_vertex_error_warning_ignore():
         ddg.validate_mesh(V, SQUARE_F, unreferenced="ignore")
     with pytest.raises(ValueError, match="unreferenced must be"):
         ddg.validate_mesh(V, SQUARE_F, unreferenced="drop")
-    with pytest.raises(ddg.MeshError, match=r"unreferenced vertices: 4"):
+    with pytest.raises(ddg.MeshError, match=r"unreferenced vertices: 4 .*remove_unreferenced_vertices"):
         ddg.Topology(SQUARE_F, n_vertices=5)
 
 
