@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import numpy as np
@@ -15,10 +16,18 @@ BOOK_DATA = ROOT / "book" / "data"
 
 
 def shared_mesh_path(name: str) -> Path:
-    """Path of a real mesh beside the checkout; skips the test where it is absent."""
+    """Path of a real mesh beside the checkout.
+
+    A developer's checkout may lack ``../shared`` (the real meshes are not shipped with the
+    book): the test is then skipped. In CI (``CI`` set) they are always beside the checkout,
+    so a missing mesh fails the test instead of hiding it.
+    """
     p = SHARED_MESHES / name
     if not p.exists():
-        pytest.skip(f"real test mesh {name} not available ({SHARED_MESHES})")
+        message = f"real test mesh {name} not available ({SHARED_MESHES})"
+        if os.environ.get("CI"):
+            pytest.fail(message + " — in CI the real meshes must be beside the checkout")
+        pytest.skip(message)
     return p
 
 

@@ -83,7 +83,10 @@ def test_lantern_area_and_hausdorff_distance(m, n):
 def test_lantern_numbers_of_the_issue():
     assert cv.lantern_area(8, 8) == pytest.approx(7.169, abs=5e-4)
     assert cv.lantern_area(64, 8) == pytest.approx(30.45, abs=5e-3)
-    assert ddg.lantern_area(8, 8) == cv.lantern_area(8, 8)
+    # the closed formula against the area of the generated mesh it describes
+    for m, n in ((8, 8), (64, 8), (3, 17), (32, 3)):
+        V, F = ddg.schwarz_lantern(m, n)
+        assert ddg.face_areas(V, F).sum() == pytest.approx(cv.lantern_area(m, n), rel=1e-13)
     with pytest.raises(ValueError):
         cv.lantern_area(0, 8)
 

@@ -24,7 +24,8 @@ def test_gauss_bonnet_with_boundary(name, V, F, b, genus):
 
 @pytest.mark.parametrize("mesh", ["spot.obj", "fandisk.obj"])
 def test_gauss_bonnet_on_real_meshes_and_libigl(mesh):
-    igl = pytest.importorskip("igl")
+    import igl
+
     V, F = ddg.load_mesh(shared_mesh_path(mesh))
     d = ddg.angle_defect(V, F)
     assert d.sum() == pytest.approx(4 * np.pi, abs=1e-10)

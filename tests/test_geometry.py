@@ -510,7 +510,8 @@ def _real_meshes():
 
 @pytest.mark.parametrize("which", ["generated", "real"])
 def test_agreement_with_libigl(which):
-    igl = pytest.importorskip("igl")
+    import igl
+
     meshes = _igl_meshes() if which == "generated" else _real_meshes()
     for name, V, F in meshes:
         V = np.ascontiguousarray(V, dtype=np.float64)

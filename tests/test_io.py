@@ -47,8 +47,6 @@ def test_obj_keeps_one_vertex_per_v_line_despite_texture_coordinates():
 
 def test_shipped_spot_copy_matches():
     from conftest import BOOK_DATA
-    if not (BOOK_DATA / "spot.obj").exists():
-        pytest.skip("book/data/spot.obj not shipped")
     V, F = ddg.load_mesh(BOOK_DATA / "spot.obj")
     assert V.shape == (2930, 3) and ddg.Topology(F).genus == 0
 

@@ -156,7 +156,8 @@ def test_spot_is_closed_genus_zero_with_2930_vertices():
 
 
 def test_spot_split_at_uv_seams_reports_its_false_boundary():
-    trimesh = pytest.importorskip("trimesh")
+    import trimesh
+
     m = trimesh.load(shared_mesh_path("spot.obj"))
     assert len(m.vertices) == 3225
     report = ddg.inspect_mesh(m.vertices, m.faces)

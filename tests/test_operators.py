@@ -257,22 +257,21 @@ def test_crouzeix_raviart():
 # igl.massmatrix VORONOI = ddg "mixed", FULL = "full")
 # --------------------------------------------------------------------------------------
 
-def _meshes_for_igl():
-    out = [("icosphere", *ddg.icosphere(3)),
-           ("delaunay", *ddg.grid(10, 10, "delaunay", seed=7)),
-           ("torus_random", *ddg.torus(1, 0.3, 20, 10, diagonal="random", seed=5)),
-           ("genus2", *ddg.genus_surface(2, 1))]
-    for name in ("spot.obj", "fandisk.obj"):
-        try:
-            out.append((name, *ddg.load_mesh(shared_mesh_path(name))))
-        except pytest.skip.Exception:
-            pass
-    return out
+def _meshes_for_igl(which):
+    if which == "real":
+        return [(name, *ddg.load_mesh(shared_mesh_path(name)))
+                for name in ("spot.obj", "fandisk.obj")]
+    return [("icosphere", *ddg.icosphere(3)),
+            ("delaunay", *ddg.grid(10, 10, "delaunay", seed=7)),
+            ("torus_random", *ddg.torus(1, 0.3, 20, 10, diagonal="random", seed=5)),
+            ("genus2", *ddg.genus_surface(2, 1))]
 
 
-def test_agreement_with_libigl_operators():
-    igl = pytest.importorskip("igl")
-    for name, V, F in _meshes_for_igl():
+@pytest.mark.parametrize("which", ["generated", "real"])
+def test_agreement_with_libigl_operators(which):
+    import igl
+
+    for name, V, F in _meshes_for_igl(which):
         rel = lambda a, b: abs(a - b).max() / abs(b).max()  # noqa: E731
         assert rel(ddg.cotan_laplacian(V, F), igl.cotmatrix(V, F)) < 1e-12, name
         assert rel(ddg.gradient_operator(V, F), igl.grad(V, F)) < 1e-12, name

@@ -113,7 +113,6 @@ def test_scalars_of_wrong_length_raise():
 
 
 def test_render_png_is_a_png_of_the_requested_size():
-    pytest.importorskip("pyvista")
     from PIL import Image
     import io
 
@@ -129,7 +128,6 @@ def test_render_png_is_a_png_of_the_requested_size():
 
 
 def test_show_mesh_returns_an_ipython_png():
-    pytest.importorskip("pyvista")
     V, F = ddg.tetrahedron()
     img = plotting.show_mesh(V, F, scalars=np.arange(len(F)), window_size=(200, 150))
     assert img.format == "png"
