@@ -100,8 +100,10 @@ def surface_fields(surface, u, v, *, allow_singular: bool = False) -> dict:
     Only :math:`x` and its first and second partial derivatives are derived symbolically;
     :math:`g, n, h, S = g^{-1}h, K = \det S, H = \tfrac12\operatorname{tr}S` follow in floating
     point (lecture 004, Def. 2.2–2.6). The principal curvatures are
-    :math:`H \mp \sqrt{H^2 - K}`; :math:`H^2 - K \ge 0` holds exactly because :math:`S` is
-    self-adjoint with respect to :math:`g`, and rounding below zero is clipped.
+    :math:`H \mp \sqrt{H^2 - K}`, with :math:`H^2 - K = \tfrac14 (S_{11} - S_{22})^2 + S_{12}
+    S_{21}` evaluated from the entries of :math:`S` (accurate at umbilics, where
+    :math:`H^2 - K` itself would lose half the digits); it is :math:`\ge 0` because :math:`S`
+    is self-adjoint with respect to :math:`g`, and rounding below zero is clipped.
 
     Examples
     --------
@@ -137,7 +139,10 @@ def surface_fields(surface, u, v, *, allow_singular: bool = False) -> dict:
         S[singular] = np.nan
         K = np.linalg.det(S)
         H = 0.5 * np.trace(S, axis1=-2, axis2=-1)
-        disc = np.sqrt(np.maximum(H**2 - K, 0.0))
+        # H^2 - K written through the entries of S: ((S11 - S22)/2)^2 + S12 S21. At an
+        # umbilic both terms vanish, so no digits are lost to the cancellation in H^2 - K.
+        half_gap = 0.5 * (S[..., 0, 0] - S[..., 1, 1])
+        disc = np.sqrt(np.maximum(half_gap**2 + S[..., 0, 1] * S[..., 1, 0], 0.0))
     return {"x": x, "Dx": Dx, "D2x": D2x, "n": n, "g": g, "h": h, "S": S, "K": K, "H": H,
             "k1": H - disc, "k2": H + disc, "dA": norm_c}
 

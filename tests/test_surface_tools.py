@@ -33,12 +33,13 @@ def test_fields_match_parametric_surface_evaluate(make):
     got, want = surface_fields(s, u, v), s.evaluate(u, v)
     for key in ("x", "n", "g", "h", "S", "K", "H", "dA"):
         assert np.allclose(got[key], want[key], rtol=0, atol=5e-13), key
-    # k1, k2 = H -+ sqrt(H^2 - K) numerically: at the umbilic points of the sphere H^2 - K is
-    # rounding noise (about eps H^2), whose square root is about sqrt(eps) H, so half the digits
-    # of the principal curvatures are lost there; elsewhere they agree to rounding
-    umbilic = 10 * np.sqrt(np.finfo(float).eps) * np.abs(want["H"]) if s.name == "sphere" else 0.0
-    for key in ("k1", "k2"):
-        assert (np.abs(got[key] - want[key]) <= 5e-13 + umbilic).all(), key
+    # k1 <= k2 are the eigenvalues of S. surface_fields takes them from the entries of S and
+    # keeps every digit at the sphere's umbilics; the symbolic H -+ sqrt(H^2 - K) of
+    # evaluate() loses half of them there (about 1e-8), so the reference here is an
+    # eigenvalue solver applied to the exact S.
+    eig = np.sort(np.linalg.eigvals(want["S"]).real, axis=-1)
+    for key, k in (("k1", eig[..., 0]), ("k2", eig[..., 1])):
+        assert np.allclose(got[key], k, rtol=0, atol=5e-13), key
     # identities: n is a unit normal, S is self-adjoint w.r.t. g (g S = h symmetric), k1 <= k2
     assert np.allclose(np.linalg.norm(got["n"], axis=-1), 1, rtol=5e-14, atol=0)
     assert np.allclose(np.einsum("ski,sk->si", got["Dx"], got["n"]), 0, atol=2e-14, rtol=0)
