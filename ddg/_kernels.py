@@ -211,7 +211,7 @@ def cotan_csr(F, cot, n):
 
     ``cot`` (m, 3) holds :math:`\\cot\\theta` at every corner; corner ``c`` of face ``f``
     adds :math:`\\tfrac12\\cot\\theta` to the entries ``(i, j)`` and ``(j, i)`` of the edge
-    opposite it, eq. (cotan-laplacian); the diagonal is minus the sum of the row's other
+    opposite it, eq. (lb-cotan); the diagonal is minus the sum of the row's other
     entries, so ``L_w @ 1 = 0`` up to one rounding per row. Every row holds its diagonal;
     column indices are sorted and unique. Returns ``(indptr,
     indices, data)`` as int32, int32, float64 (for :func:`ddg.cotan_laplacian`).

@@ -230,7 +230,7 @@ def face_areas(V, F) -> np.ndarray:
     Returns
     -------
     A : (m,) float array
-        :math:`A_f = \tfrac12 \lVert (x_j - x_i) \times (x_k - x_i) \rVert`, eq. (mesh-area).
+        :math:`A_f = \tfrac12 \lVert (x_j - x_i) \times (x_k - x_i) \rVert`, eq. (fg-metric-area).
         Integrated quantity (units length²). Degenerate faces get 0.
 
     Notes
@@ -271,7 +271,7 @@ def face_normals(V, F) -> np.ndarray:
     -------
     N : (m, 3) float array
         :math:`n_f = \frac{(x_j - x_i)\times(x_k - x_i)}{\lVert (x_j - x_i)\times(x_k - x_i)\rVert}`
-        for ``F[f] = (i, j, k)``, eq. (face-normal): the right-hand rule, so counter-clockwise
+        for ``F[f] = (i, j, k)``, eq. (na-face-normal): the right-hand rule, so counter-clockwise
         faces of a closed surface have outward normals.
 
     Raises
@@ -381,7 +381,7 @@ def vertex_normals(V, F, weighting: str = "angle") -> np.ndarray:
     V : (n, 3) array_like
     F : (m, 3) int array_like or Topology
     weighting : {"uniform", "area", "angle"}
-        The weight :math:`\alpha_T` of lecture 000, eq. (vertex-normal):
+        The weight :math:`\alpha_T` of lecture 000, eq. (na-vertex-normal):
         ``"uniform"`` :math:`\alpha_T = 1`, ``"area"`` :math:`\alpha_T = |T|`,
         ``"angle"`` :math:`\alpha_T = \theta_T` (the angle of ``T`` at the vertex).
 

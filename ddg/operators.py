@@ -178,7 +178,7 @@ def cotan_weights(V, F) -> np.ndarray:
 
 
 def cotan_laplacian(V, F) -> sp.csr_matrix:
-    r"""The cotan stiffness matrix :math:`L_w`, eq. (cotan-laplacian).
+    r"""The cotan stiffness matrix :math:`L_w`, eq. (lb-cotan).
 
     Parameters
     ----------
