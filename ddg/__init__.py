@@ -39,7 +39,10 @@ module                           chapter
 
 Everything listed in ``__all__`` is importable from ``ddg`` directly. The innermost loops
 over faces (areas, normals, corner angles, the cotan assembly) are compiled with Numba in
-the private module ``ddg._kernels``; the public functions check their input first.
+the private module ``ddg._kernels`` (and the bounding-volume tree of the distance queries in
+``ddg._bvh``); the public functions check their input first. Beside them,
+``ddg._reference`` holds the same formulas as plain whole-array NumPy, for reading: the
+tests compare every compiled kernel with it, and the book shows it next to the derivations.
 Large meshes use ``DDG_NUM_THREADS`` threads (default: the number of cores, at most 8); the
 variable is read once, at the first call that uses threads.
 """
