@@ -12,3 +12,54 @@ document.addEventListener("click", function (event) {
   event.stopPropagation();
   title.click();
 }, true);
+
+/* plotly.js (1.7 MB) is fetched only when an interactive view comes near the screen, not
+ * with the page. The loader that ddg.plotting writes beside each view draws it through
+ * window.__ddgPlotly.then(draw) and creates that promise itself only if it does not exist;
+ * here it is a thenable that collects the views' draw functions and fetches the bundle
+ * (the one ddg.plotting.PLOTLY_BUNDLE names, below the site root) when the first view is
+ * within a screen's height of the viewport. Without IntersectionObserver it loads at once. */
+(function () {
+  var pending = [], state = "idle";  // idle -> loading -> ready | failed
+  function load() {
+    if (state !== "idle") return;
+    state = "loading";
+    var root = document.documentElement.getAttribute("data-content_root") || "";
+    var s = document.createElement("script");
+    s.src = root + "_vendor/plotly/plotly-gl3d.min.js";
+    s.onload = function () {
+      state = "ready";
+      pending.splice(0).forEach(function (draw) { draw(); });
+    };
+    s.onerror = function () {
+      state = "failed";
+      console.error("could not load " + s.src);
+    };
+    document.head.appendChild(s);
+  }
+  function watch() {
+    var views = document.querySelectorAll("div.ddg-interactive");
+    if (!views.length) return;
+    if (!("IntersectionObserver" in window)) { load(); return; }
+    var seen = new IntersectionObserver(function (entries) {
+      if (entries.some(function (e) { return e.isIntersecting; })) {
+        seen.disconnect();
+        load();
+      }
+    }, {rootMargin: "100% 0px"});
+    views.forEach(function (v) { seen.observe(v); });
+  }
+  if (!window.__ddgPlotly && !window.Plotly) {
+    window.__ddgPlotly = {
+      then: function (draw) {
+        if (state === "ready") draw(); else pending.push(draw);
+        return this;
+      }
+    };
+    if (document.readyState === "loading") {
+      document.addEventListener("DOMContentLoaded", watch);
+    } else {
+      watch();
+    }
+  }
+})();

@@ -133,6 +133,7 @@ class PageResult:
     images: int = 0
     interactive: int = 0
     display_math: int = 0
+    initial: int = 0
     requests: int = 0
     transferred: int = 0
     decoded: int = 0
@@ -499,6 +500,17 @@ def check_folded_title(page) -> list[str]:
     return out
 
 
+def _transferred(requests) -> int:
+    total = 0
+    for r in requests:
+        try:
+            sizes = r.sizes()
+            total += sizes["responseBodySize"] + sizes["responseHeadersSize"]
+        except Exception:
+            pass
+    return total
+
+
 def check_page(browser, base_url: str, rel: str, screenshot: Path | None) -> PageResult:
     res = PageResult(rel)
     context = browser.new_context(viewport=DESKTOP, service_workers="block")
@@ -558,6 +570,9 @@ def check_page(browser, base_url: str, rel: str, screenshot: Path | None) -> Pag
             res.figures += img["figure"]
             if not img["ok"]:
                 res.failures.append(f"image did not load: {img['src']}")
+        # what the page loads before the reader scrolls (plotly waits for its first view)
+        page.wait_for_timeout(500)
+        res.initial = _transferred(list(requests))
         # interactive views
         views = page.locator("div.ddg-interactive")
         res.interactive = views.count()
@@ -679,7 +694,8 @@ def main(argv: list[str]) -> int:
                     say(f"{status} {rel:40s} math={r.math:<4d} figures={r.figures:<3d} "
                         f"interactive={r.interactive:<2d} requests={r.requests:<3d} "
                         f"transferred={r.transferred / 1024:7.0f} KiB "
-                        f"(decoded {r.decoded / 1024:6.0f} KiB) {r.seconds:5.1f}s")
+                        f"(decoded {r.decoded / 1024:6.0f} KiB; before scrolling "
+                        f"{r.initial / 1024:5.0f} KiB) {r.seconds:5.1f}s")
                     for f in r.failures:
                         say(f"       - {f}")
             finally:
