@@ -111,6 +111,31 @@ def face_kernel(V, F, lo, hi, unit, dbl, cross, dots, sqlen):
 
 
 @_jit
+def _normal_and_weights(V, F, f, mode):
+    """Normal term and corner weights of face ``f`` for the vertex normals.
+
+    Returns ``(ok, nx, ny, nz, w0, w1, w2)``: ``ok`` is False for a face of zero (or
+    non-finite) area. ``mode`` 0: unit normal, weights 1; 1: the cross product (``2|T|``
+    times the normal), weights 1; 2: unit normal, the corner angles as weights.
+    """
+    ax, ay, az, bx, by, bz, nx, ny, nz = _edges_and_cross(V, F, f)
+    d = math.sqrt(nx * nx + ny * ny + nz * nz)
+    if not d > 0.0:
+        return False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    w0 = w1 = w2 = 1.0
+    if mode != 1:
+        nx /= d
+        ny /= d
+        nz /= d
+    if mode == 2:
+        ex, ey, ez = bx - ax, by - ay, bz - az
+        w0 = math.atan2(d, ax * bx + ay * by + az * bz)
+        w1 = math.atan2(d, -(ax * ex + ay * ey + az * ez))
+        w2 = math.atan2(d, bx * ex + by * ey + bz * ez)
+    return True, nx, ny, nz, w0, w1, w2
+
+
+@_jit
 def vertex_normal_sums(V, F, mode, out):
     """``out[v] = sum over faces T at v of alpha_T n_T`` for :func:`ddg.vertex_normals`.
 
@@ -121,21 +146,10 @@ def vertex_normal_sums(V, F, mode, out):
     """
     bad = 0
     for f in range(F.shape[0]):
-        ax, ay, az, bx, by, bz, nx, ny, nz = _edges_and_cross(V, F, f)
-        d = math.sqrt(nx * nx + ny * ny + nz * nz)
-        if not d > 0.0:
+        ok, nx, ny, nz, w0, w1, w2 = _normal_and_weights(V, F, f, mode)
+        if not ok:
             bad += 1
             continue
-        w0 = w1 = w2 = 1.0
-        if mode != 1:
-            nx /= d
-            ny /= d
-            nz /= d
-        if mode == 2:
-            ex, ey, ez = bx - ax, by - ay, bz - az
-            w0 = math.atan2(d, ax * bx + ay * by + az * bz)
-            w1 = math.atan2(d, -(ax * ex + ay * ey + az * ez))
-            w2 = math.atan2(d, bx * ex + by * ey + bz * ez)
         for c, w in ((0, w0), (1, w1), (2, w2)):
             v = F[f, c]
             out[v, 0] += w * nx
@@ -154,23 +168,12 @@ def vertex_normal_terms(V, F, lo, hi, mode, N, W):
     """
     bad = 0
     for f in range(lo, hi):
-        ax, ay, az, bx, by, bz, nx, ny, nz = _edges_and_cross(V, F, f)
-        d = math.sqrt(nx * nx + ny * ny + nz * nz)
-        if not d > 0.0:
+        ok, nx, ny, nz, w0, w1, w2 = _normal_and_weights(V, F, f, mode)
+        if not ok:
             bad += 1
             N[f, 0] = N[f, 1] = N[f, 2] = 0.0
             W[f, 0] = W[f, 1] = W[f, 2] = 0.0
             continue
-        w0 = w1 = w2 = 1.0
-        if mode != 1:
-            nx /= d
-            ny /= d
-            nz /= d
-        if mode == 2:
-            ex, ey, ez = bx - ax, by - ay, bz - az
-            w0 = math.atan2(d, ax * bx + ay * by + az * bz)
-            w1 = math.atan2(d, -(ax * ex + ay * ey + az * ez))
-            w2 = math.atan2(d, bx * ex + by * ey + bz * ez)
         N[f, 0], N[f, 1], N[f, 2] = nx, ny, nz
         W[f, 0], W[f, 1], W[f, 2] = w0, w1, w2
     return bad
