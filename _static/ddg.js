@@ -63,3 +63,27 @@ document.addEventListener("click", function (event) {
     }
   }
 })();
+
+/* Display formulas wider than their column scroll sideways; those (and only those) get the
+ * class "ddg-scrolls", which draws the scroll cue of ddg.css. Checked when MathJax has
+ * typeset the page and again whenever a formula's box changes size (a window resized, a
+ * folded box opened). */
+(function () {
+  function mark(el) {
+    el.classList.toggle("ddg-scrolls", el.scrollWidth > el.clientWidth + 1);
+  }
+  function start() {
+    var formulas = document.querySelectorAll('div.math mjx-container[display="true"]');
+    formulas.forEach(mark);
+    if ("ResizeObserver" in window) {
+      var watcher = new ResizeObserver(function (entries) {
+        entries.forEach(function (e) { mark(e.target); });
+      });
+      formulas.forEach(function (el) { watcher.observe(el); });
+    }
+  }
+  window.addEventListener("load", function () {
+    var mj = window.MathJax, ready = mj && mj.startup && mj.startup.promise;
+    if (ready) ready.then(start); else start();
+  });
+})();
