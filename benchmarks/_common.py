@@ -51,6 +51,15 @@ def _status_kib(field: str) -> int:
     raise RuntimeError(f"{field} not in /proc/self/status")
 
 
+def peak_bytes(call) -> int:
+    """Reset this process's RSS high-water mark, run ``call()``, return the growth in bytes."""
+    with open("/proc/self/clear_refs", "w") as fh:  # Linux >= 4.0: reset VmHWM
+        fh.write("5")
+    before = _status_kib("VmRSS")
+    call()
+    return (_status_kib("VmHWM") - before) * 1024
+
+
 def peak_memory_child(fn, npz: str, warm_up: bool = True) -> None:
     """In a fresh process: load the mesh, reset the RSS high-water mark, call, print bytes.
 
@@ -64,16 +73,12 @@ def peak_memory_child(fn, npz: str, warm_up: bool = True) -> None:
         fn(*ddg.icosphere(2))
     data = np.load(npz)
     V, F = np.ascontiguousarray(data["V"]), np.ascontiguousarray(data["F"])
-    with open("/proc/self/clear_refs", "w") as fh:  # Linux >= 4.0: reset VmHWM
-        fh.write("5")
-    before = _status_kib("VmRSS")
-    fn(V, F)
-    print((_status_kib("VmHWM") - before) * 1024)
+    print(peak_bytes(lambda: fn(V, F)))
 
 
-def peak_memory(script: str, npz: str, case: int, side: int) -> int:
-    """Run ``script --memory-child npz case side`` and return the bytes it printed."""
-    out = subprocess.run([sys.executable, script, "--memory-child", npz, str(case), str(side)],
+def peak_memory(script: str, *args) -> int:
+    """Run ``script --memory-child *args`` in a fresh process and return the bytes it printed."""
+    out = subprocess.run([sys.executable, script, "--memory-child", *map(str, args)],
                          check=True, capture_output=True, text=True)
     return int(out.stdout.strip().splitlines()[-1])
 

@@ -23,7 +23,6 @@ import argparse
 from importlib.metadata import version
 import json
 import os
-import subprocess
 import sys
 import tempfile
 import time
@@ -36,7 +35,7 @@ sys.path.insert(0, str(HERE.parent))
 sys.path.insert(0, str(HERE))
 
 import ddg  # noqa: E402
-from _common import _status_kib, interleaved_median_times, machine  # noqa: E402
+from _common import interleaved_median_times, machine, peak_bytes, peak_memory  # noqa: E402
 
 TORUS = [(100, 50), (142, 71), (224, 112), (316, 158)]  # 10 000 ... 99 856 faces
 
@@ -72,17 +71,7 @@ def memory_child(npz: str, side: str, tol: float) -> None:
     d = np.load(npz)
     A = (np.ascontiguousarray(d["VA"]), np.ascontiguousarray(d["FA"]))
     B = (np.ascontiguousarray(d["VB"]), np.ascontiguousarray(d["FB"]))
-    with open("/proc/self/clear_refs", "w") as fh:
-        fh.write("5")
-    before = _status_kib("VmRSS")
-    fn(A, B)
-    print((_status_kib("VmHWM") - before) * 1024)
-
-
-def peak_memory(npz: str, side: str, tol: float) -> int:
-    out = subprocess.run([sys.executable, __file__, "--memory-child", npz, side, repr(tol)],
-                         check=True, capture_output=True, text=True)
-    return int(out.stdout.strip().splitlines()[-1])
+    print(peak_bytes(lambda: fn(A, B)))
 
 
 def main() -> None:
@@ -111,8 +100,7 @@ def main() -> None:
         td, ti = interleaved_median_times([fns["ddg"], fns["igl"]], A, B, args.repeat)
         npz = os.path.join(tmp, "pair.npz")
         np.savez(npz, VA=A[0], FA=A[1], VB=B[0], FB=B[1])
-        md, mi = peak_memory(npz, "ddg", tol), peak_memory(npz, "igl", tol)
-        mt = peak_memory(npz, "ddg_tol", tol)
+        md, mi, mt = (peak_memory(__file__, npz, side, repr(tol)) for side in ("ddg", "igl", "ddg_tol"))
         di = fns["igl"](A, B)
         rows.append(dict(case=name, faces_A=len(A[1]), faces_B=len(B[1]), d_ddg=d, d_igl=float(di),
                          t_ddg=td, t_igl=ti, ratio=td / ti, mem_ddg=md, mem_igl=mi,
