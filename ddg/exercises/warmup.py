@@ -29,6 +29,7 @@ from ..mesh import Topology
 from ..shapes import cylinder, genus_surface, grid, icosphere, tetrahedron, torus
 from . import exercise
 from ._calls import call_on_copies
+from ._samples import height_field as _hf
 from .conventions import _call_vf, _close, _compare_derived, _derived
 
 __all__: list[str] = []
@@ -37,10 +38,8 @@ CHAPTER = "How to use this book"
 
 
 def _height_field(seed=0, n=8, amplitude=0.3):
-    V, F = grid(n, n, kind="delaunay", seed=seed)
-    V = V.copy()
-    V[:, 2] = amplitude * np.random.default_rng(seed + 100).standard_normal(len(V)) / n
-    return V, F
+    """A delaunay grid lifted to random heights (see :func:`ddg.exercises._samples.height_field`)."""
+    return _hf(seed, n, amplitude, kind="delaunay")
 
 
 # --------------------------------------------------------------------------------------
