@@ -45,8 +45,7 @@ from __future__ import annotations
 import numpy as np
 
 from .errors import MeshError
-from .geometry import _mesh
-from .mesh import Topology, _listing, as_faces, as_vertices
+from .mesh import Topology, _listing, as_faces, as_mesh, as_vertices
 
 __all__ = [
     "CELL_KINDS",
@@ -87,7 +86,7 @@ def face_barycenters(V, F) -> np.ndarray:
     >>> cells.face_barycenters(V, [[0, 1, 2]])
     array([[1., 1., 0.]])
     """
-    V, F, _ = _mesh(V, F)
+    V, F, _ = as_mesh(V, F)
     return V[F].mean(axis=1)
 
 
@@ -126,7 +125,7 @@ def face_circumcenters(V, F) -> np.ndarray:
     >>> cells.face_circumcenters(V, [[0, 1, 2]])  # midpoint of the hypotenuse
     array([[1., 1., 0.]])
     """
-    V, F, _ = _mesh(V, F)
+    V, F, _ = as_mesh(V, F)
     X = V[F]
     a = X[:, 1] - X[:, 0]
     b = X[:, 2] - X[:, 0]
@@ -165,7 +164,7 @@ def face_cell_centers(V, F, kind: str = "mixed") -> np.ndarray:
         On zero-area faces for ``"voronoi"`` and ``"mixed"``.
     """
     _check_kind(kind)
-    V, F, _ = _mesh(V, F)
+    V, F, _ = as_mesh(V, F)
     if kind == "barycentric":
         return face_barycenters(V, F)
     C = face_circumcenters(V, F)
@@ -198,7 +197,7 @@ def corner_cell_pieces(V, F, kind: str = "mixed") -> np.ndarray:
         ``p_f`` lies inside the triangle. Its signed area (:func:`polygon_area` with the
         face normal) is the corner's share of :func:`ddg.vertex_areas` of that ``kind``.
     """
-    V, F, _ = _mesh(V, F)
+    V, F, _ = as_mesh(V, F)
     P = face_cell_centers(V, F, kind)
     X = V[F]
     Q = np.empty(F.shape + (4, 3))

@@ -17,8 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .geometry import _mesh, face_normals
-from .mesh import as_vertices
+from .geometry import face_normals
+from .mesh import as_mesh, as_vertices
 
 __all__ = [
     "closest_points_on_mesh",
@@ -206,7 +206,7 @@ def closest_points_on_mesh(P, V, F):
     face : (k,) int array, the face each one lies on (the first one on exact ties)
     dist : (k,) float array
     """
-    V, F, _ = _mesh(V, F)
+    V, F, _ = as_mesh(V, F)
     P = as_vertices(P)
     e = _pow2_exponent(V, P)
     Q, face, dist = _FaceTree(np.ldexp(V, -e), F).closest(np.ldexp(P, -e))
@@ -220,7 +220,7 @@ def mesh_samples(V, F, per_edge: int = 0) -> np.ndarray:
     The sampling option for Hausdorff distances: the distance from the samples is a lower
     bound of the one-sided distance from the whole surface, converging as ``k`` grows.
     """
-    V, F, _ = _mesh(V, F)
+    V, F, _ = as_mesh(V, F)
     if per_edge <= 0:
         return V.copy()
     k = int(per_edge) + 1
@@ -283,7 +283,7 @@ def _one_sided(A, B, per_edge: int, scale_exp: int = 0) -> float:
     """sup over (samples of) A of the distance to B."""
     P = mesh_samples(*A, per_edge=per_edge) if _is_mesh(A) else as_vertices(A)
     if _is_mesh(B):
-        V, F, _ = _mesh(*B)
+        V, F, _ = as_mesh(*B)
         return float(_FaceTree(np.ldexp(V, -scale_exp), F).closest(np.ldexp(P, -scale_exp))[2].max())
     if hasattr(B, "closest_point"):
         return float(np.linalg.norm(P - B.closest_point(P), axis=1).max())
@@ -363,7 +363,7 @@ def hausdorff_distance(A, B, *, per_edge: int = 0, surface_samples=None, tol=Non
         tol = float(tol)
         if not (np.isfinite(tol) and tol > 0):
             raise ValueError(f"tol must be a positive finite length, got {tol}")
-        (VA, FA, _), (VB, FB, _) = _mesh(*A), _mesh(*B)
+        (VA, FA, _), (VB, FB, _) = as_mesh(*A), as_mesh(*B)
         e = _pow2_exponent(VA, VB)
         VA, VB = np.ldexp(VA, -e), np.ldexp(VB, -e)
         t = float(np.ldexp(tol, -e))
@@ -379,7 +379,7 @@ def hausdorff_distance(A, B, *, per_edge: int = 0, surface_samples=None, tol=Non
         if len(S) == 0 or (not _is_mesh(A) and len(as_vertices(A)) == 0):
             raise ValueError("hausdorff_distance: no points to measure from")
         return max(_one_sided(A, B, per_edge), _one_sided(S, A, per_edge))
-    arrays = [(_mesh(*X)[0] if _is_mesh(X) else as_vertices(X)) for X in (A, B)]
+    arrays = [(as_mesh(*X)[0] if _is_mesh(X) else as_vertices(X)) for X in (A, B)]
     for name, X in zip("AB", arrays):
         if len(X) == 0:
             raise ValueError(f"hausdorff_distance: {name} holds no points")
@@ -405,7 +405,7 @@ def normal_deviation(V, F, surface):
     face's centroid, radians in :math:`[0, \pi]`, ``(m,)``: :math:`\operatorname{atan2}(\lVert N\times
     n\rVert, N\cdot n)`, accurate at small angles too. ``max`` and area-weighted ``mean``
     measure normal convergence (Def. 3.11: :math:`\lVert N_n\circ\Phi_n - n\rVert_\infty \to 0`)."""
-    V, F, _ = _mesh(V, F)
+    V, F, _ = as_mesh(V, F)
     N = face_normals(V, F)
     c = V[F].mean(axis=1)
     n = surface.normal(surface.closest_point(c))
@@ -441,7 +441,7 @@ def geometric_splitting(V, F, surface, points=None):
     (m, 3, 2) of :math:`T_pS`, ``"phi"`` (m,), ``"cos"`` (m,) :math:`\langle n, N\rangle`, and
     ``"C"`` (m, 2, 2) (columns: an orthonormal basis ``"triangle_basis"`` of the triangle).
     """
-    V, F, _ = _mesh(V, F)
+    V, F, _ = as_mesh(V, F)
     X = V[F]
     ph = X.mean(axis=1) if points is None else np.asarray(points, float)
     p = surface.closest_point(ph)
@@ -473,7 +473,7 @@ def metric_distortion(V, F, surface, eps: float = 1e-6, points=None):
     -------
     A : (m, 2, 2) float array in the basis ``geometric_splitting(...)["basis"]``.
     """
-    V, F, _ = _mesh(V, F)
+    V, F, _ = as_mesh(V, F)
     X = V[F]
     ph = X.mean(axis=1) if points is None else np.asarray(points, float)
     split = geometric_splitting(V, F, surface, points=ph)

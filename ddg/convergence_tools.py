@@ -19,8 +19,7 @@ import numpy as np
 import scipy.sparse.linalg as spla
 
 from .convergence import geometric_splitting
-from .geometry import _mesh
-from .mesh import Topology
+from .mesh import Topology, as_mesh
 from .operators import cotan_laplacian, mass_matrix
 
 __all__ = [
@@ -143,7 +142,7 @@ def weak_mean_curvature_error(V, F, surface, *, degree: int = 4, dirichlet=None)
     >>> 0 < e["norm"] < 0.02
     True
     """
-    V, F, topo = _mesh(V, F, need_topology=True)
+    V, F, topo = as_mesh(V, F, need_topology=True)
     lam, w = triangle_quadrature(degree)
     X = V[F]
     area = 0.5 * np.linalg.norm(np.cross(X[:, 1] - X[:, 0], X[:, 2] - X[:, 0]), axis=1)

@@ -17,8 +17,8 @@ from __future__ import annotations
 import numpy as np
 
 from .errors import MeshError
-from .geometry import _mesh, _mesh_scaled, corner_angles, vertex_areas, vertex_normals
-from .mesh import Topology, _listing, _unscale
+from .geometry import corner_angles, vertex_areas, vertex_normals
+from .mesh import Topology, _listing, _unscale, as_mesh, as_scaled_mesh
 from .operators import cotan_laplacian
 
 __all__ = [
@@ -105,7 +105,7 @@ def curve_curvature(P, closed: bool = True) -> np.ndarray:
 
 def _angle_sums(V, F):
     """Sum of the corner angles at every vertex, shape (n,)."""
-    V, Fa, _, _ = _mesh_scaled(V, F, connectivity=True)
+    V, Fa, _, _ = as_scaled_mesh(V, F, connectivity=True)
     theta = corner_angles(V, Fa)
     return np.bincount(Fa.reshape(-1), weights=theta.reshape(-1), minlength=len(V))
 
@@ -144,7 +144,7 @@ def boundary_geodesic_curvature(V, F) -> np.ndarray:
     r"""Integrated geodesic curvature :math:`k_g(v) = \pi - \sum_{T\ni v}\theta_v^T` of the
     boundary at every boundary vertex (the turning angle of the boundary polygon within the
     surface), zero at interior vertices. Radians, shape ``(n,)``."""
-    V, _, topo = _mesh(V, F, need_topology=True)
+    V, _, topo = as_mesh(V, F, need_topology=True)
     return np.where(topo.is_boundary_vertex, np.pi - _angle_sums(V, topo), 0.0)
 
 
@@ -167,7 +167,7 @@ def gaussian_curvature(V, F, mass: str = "mixed") -> np.ndarray:
     -------
     K : (n,) float array (1/length²); at boundary vertices see :func:`angle_defect`.
     """
-    V, F, topo, e = _mesh_scaled(V, F)
+    V, F, topo, e = as_scaled_mesh(V, F)
     F = topo if topo is not None else F
     return _unscale(angle_defect(V, F) / _positive_areas(V, F, mass), -2, e, "the Gaussian curvature")
 
@@ -195,7 +195,7 @@ def mean_curvature_normal(V, F, mass: str = "mixed", integrated: bool = False) -
         Points along the outward normal where the surface is convex (sphere: :math:`Hn = n/r`).
         At boundary vertices it also contains the boundary's pull (not a curvature).
     """
-    V, Fa, topo, e = _mesh_scaled(V, F)
+    V, Fa, topo, e = as_scaled_mesh(V, F)
     F = topo if topo is not None else Fa
     Hn = cotan_laplacian(V, F) @ V
     Hn *= -0.5
@@ -211,7 +211,7 @@ def mean_curvature(V, F, mass: str = "mixed") -> np.ndarray:
     Lecture 003 defines :math:`H(v_i) = \tfrac12\lVert\Delta_S x_i\rVert` (unsigned); the sign
     makes convex regions positive with outward normals. Units 1/length, shape ``(n,)``.
     """
-    V, F, topo, e = _mesh_scaled(V, F, connectivity=True)
+    V, F, topo, e = as_scaled_mesh(V, F, connectivity=True)
     return _unscale(_signed_mean_curvature(V, F if topo is None else topo, mass), -1, e,
                     "the mean curvature")
 
@@ -278,7 +278,7 @@ def principal_curvatures(V, F, mass: str = "mixed", clip: bool = False, *,
     if not (isinstance(rtol, (int, float, np.integer, np.floating))
             and not isinstance(rtol, (bool, np.bool_)) and 0 <= rtol < np.inf):
         raise ValueError(f"rtol must be a finite number >= 0, got {rtol!r}")
-    V, F, topo, e = _mesh_scaled(V, F, need_topology=True)
+    V, F, topo, e = as_scaled_mesh(V, F, need_topology=True)
     on_boundary = topo.is_boundary_vertex
     if boundary == "raise" and on_boundary.any():
         raise MeshError(f"no principal curvatures at the {int(on_boundary.sum())} boundary vertices "

@@ -57,7 +57,6 @@ import numpy as np
 from .convergence import closest_points_on_mesh
 from .errors import MeshError
 from .geometry import (
-    _mesh,
     corner_angles,
     dihedral_angles,
     face_areas,
@@ -67,7 +66,7 @@ from .geometry import (
     vertex_areas,
     vertex_normals,
 )
-from .mesh import _listing
+from .mesh import _listing, as_mesh
 
 __all__ = [
     "TRIANGLE_CLASSES",
@@ -160,7 +159,7 @@ def edge_normals(V, F) -> np.ndarray:
     >>> bool(np.allclose(np.linalg.norm(N, axis=1), 1))
     True
     """
-    V, _, topo = _mesh(V, F, need_topology=True)
+    V, _, topo = as_mesh(V, F, need_topology=True)
     Nf = face_normals(V, topo)
     ef = topo.edge_faces
     f0 = np.where(ef[:, 0] >= 0, ef[:, 0], ef[:, 1])
@@ -201,7 +200,7 @@ def edge_curvature_tensors(V, F) -> np.ndarray:
     eigenvector of the minimal eigenvalue). In the tangent plane of :math:`n_e` the two
     versions add up to :math:`\beta(e)(I - n_e n_e^{\mathsf T})`.
     """
-    V, _, topo = _mesh(V, F, need_topology=True)
+    V, _, topo = as_mesh(V, F, need_topology=True)
     beta = dihedral_angles(V, topo, signed=True)
     d, _ = _edge_vectors(V, topo)
     w = np.cross(edge_normals(V, topo), d)
@@ -238,7 +237,7 @@ def vertex_curvature_tensors(V, F, mass: str = "mixed") -> np.ndarray:
     MeshError
         On zero-area faces or non-positive vertex areas (named).
     """
-    V, _, topo = _mesh(V, F, need_topology=True)
+    V, _, topo = as_mesh(V, F, need_topology=True)
     C = edge_curvature_tensors(V, topo)
     _, l = _edge_vectors(V, topo)
     A = _positive_vertex_areas(V, topo, mass)
@@ -273,7 +272,7 @@ def principal_curvatures_from_tensors(V, F, mass: str = "mixed"):
         the direction of :math:`\kappa_{\max}` on a convex cylinder runs *around* the axis
         (across the edges that bend) and that of :math:`\kappa_{\min} \approx 0` along it.
     """
-    V, _, topo = _mesh(V, F, need_topology=True)
+    V, _, topo = as_mesh(V, F, need_topology=True)
     C = vertex_curvature_tensors(V, topo, mass)
     N = vertex_normals(V, topo, "angle")
     t1, t2 = _tangent_frames(N)
@@ -322,7 +321,7 @@ def edge_mean_curvature(V, F) -> np.ndarray:
     >>> bool(np.isclose(H_E.sum(), 12 * np.pi / 4)), int((np.abs(H_E) < 1e-12).sum())
     (True, 6)
     """
-    V, _, topo = _mesh(V, F, need_topology=True)
+    V, _, topo = as_mesh(V, F, need_topology=True)
     _, l = _edge_vectors(V, topo)
     return 0.5 * dihedral_angles(V, topo, signed=True) * l
 
@@ -352,7 +351,7 @@ def vertex_mean_curvature(V, F, mass: str = "mixed", integrated: bool = False) -
     -------
     H : (n,) float array, :math:`H = (\kappa_1 + \kappa_2)/2` (the unit sphere gives about 1)
     """
-    V, _, topo = _mesh(V, F, need_topology=True)
+    V, _, topo = as_mesh(V, F, need_topology=True)
     h = 0.5 * _scatter_edges(topo, edge_mean_curvature(V, topo))
     if integrated:
         return h
@@ -373,7 +372,7 @@ def enclosed_volume(V, F) -> float:
     MeshError
         If the mesh has boundary edges (the volume is not defined).
     """
-    V, F, topo = _mesh(V, F, need_topology=True)
+    V, F, topo = as_mesh(V, F, need_topology=True)
     if topo.is_boundary_edge.any():
         raise MeshError(f"the enclosed volume needs a closed mesh; boundary edges "
                         f"{_listing(topo.edges[topo.is_boundary_edge])}")
@@ -382,7 +381,7 @@ def enclosed_volume(V, F) -> float:
 
 
 def _check_convex_polytope(V, F, atol=1e-9):
-    V, F, topo = _mesh(V, F, need_topology=True)
+    V, F, topo = as_mesh(V, F, need_topology=True)
     if topo.is_boundary_edge.any() or topo.n_components != 1 or topo.genus != 0:
         raise MeshError(f"a convex polytope is a closed connected genus-0 mesh; got {topo!r}")
     if enclosed_volume(V, topo) <= 0:
@@ -630,7 +629,7 @@ def triangle_shape_operators(V, F, frame: str = "parametric") -> np.ndarray:
     """
     if frame not in ("parametric", "ambient"):
         raise ValueError(f"frame must be 'parametric' or 'ambient', got {frame!r}")
-    V, _, topo = _mesh(V, F, need_topology=True)
+    V, _, topo = as_mesh(V, F, need_topology=True)
     E, c = _bending_coefficients(V, topo)
     E1, E2 = E[:, 1], E[:, 2]
     g11 = np.einsum("fi,fi->f", E2, E2)
@@ -675,7 +674,7 @@ def triangle_mean_curvature(V, F) -> np.ndarray:
     -------
     H_f : (m,) float array, pointwise (1/length), :math:`H = (\kappa_1 + \kappa_2)/2`
     """
-    V, _, topo = _mesh(V, F, need_topology=True)
+    V, _, topo = as_mesh(V, F, need_topology=True)
     _, c = _bending_coefficients(V, topo)
     l = face_edge_lengths(V, topo)
     a = face_areas(V, topo)
@@ -713,7 +712,7 @@ def crouzeix_raviart_mean_curvature(V, F, integrated: bool = False) -> np.ndarra
         Zero on boundary edges (no bending; there :math:`-\tfrac12 L_{cr}` applied to the
         midpoints would contain the in-plane pull of the boundary, not a curvature).
     """
-    V, _, topo = _mesh(V, F, need_topology=True)
+    V, _, topo = as_mesh(V, F, need_topology=True)
     phi = dihedral_angles(V, topo, signed=True)
     _, l = _edge_vectors(V, topo)
     HN = (np.sin(0.5 * phi) * l)[:, None] * edge_normals(V, topo)
@@ -755,7 +754,7 @@ def circumradius_to_shortest_edge(V, F) -> np.ndarray:
     >>> bool(np.isclose(circumradius_to_shortest_edge(V, [[0, 1, 2]])[0], 1 / np.sqrt(3)))
     True
     """
-    V, F, _ = _mesh(V, F)
+    V, F, _ = as_mesh(V, F)
     l = face_edge_lengths(V, F)
     a = face_areas(V, F)
     if not (a > 0).all():
@@ -786,7 +785,7 @@ def classify_triangles(V, F, min_angle: float = 20.0, cap_angle: float = 120.0) 
     if not (0 < min_angle < 60 and 60 < cap_angle < 180):
         raise ValueError(f"need 0 < min_angle < 60 < cap_angle < 180 (degrees), got "
                          f"{min_angle}, {cap_angle}")
-    V, F, _ = _mesh(V, F)
+    V, F, _ = as_mesh(V, F)
     theta = np.degrees(corner_angles(V, F))
     kind = np.full(len(F), "good", dtype="<U6")
     kind[theta.min(axis=1) < min_angle] = "needle"
@@ -805,7 +804,7 @@ def angle_statistics(V, F) -> dict:
         ``below_30``: fraction of faces with an angle < 30°; ``rho_max``: the largest
         :func:`circumradius_to_shortest_edge`.
     """
-    V, F, _ = _mesh(V, F)
+    V, F, _ = as_mesh(V, F)
     theta = np.degrees(corner_angles(V, F))
     return {
         "min": float(theta.min()),
@@ -880,7 +879,7 @@ def edge_shape_operators(V, F) -> np.ndarray:
     ...                 2 * np.sin(phi / 2)))
     True
     """
-    V, _, topo = _mesh(V, F, need_topology=True)
+    V, _, topo = as_mesh(V, F, need_topology=True)
     phi = dihedral_angles(V, topo, signed=True)
     d, l = _edge_vectors(V, topo)
     w = np.cross(edge_normals(V, topo), d) / l[:, None]

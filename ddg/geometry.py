@@ -33,7 +33,7 @@ import numpy as np
 
 from . import _kernels
 from .errors import MeshError
-from .mesh import Topology, _listing, _scaled_vertices, _unscale, as_faces, as_vertices, check_connectivity
+from .mesh import Topology, _listing, _unscale, as_mesh, as_scaled_mesh
 
 __all__ = [
     "corner_angles",
@@ -52,47 +52,7 @@ __all__ = [
 _PARALLEL_MIN = 65536  # faces; smaller meshes run on one thread
 
 
-def _mesh(V, F, need_topology: bool = False):
-    """Validate the cheap preconditions and return ``(V, F, topo)``.
-
-    ``V`` comes back C-contiguous float64 and ``F`` C-contiguous int64 (see
-    :func:`~ddg.mesh.as_vertices`, :func:`~ddg.mesh.as_faces`), as the compiled kernels of
-    :mod:`ddg._kernels` take them. ``topo`` is the given Topology, a new one when
-    ``need_topology``, or ``None``.
-    """
-    if isinstance(F, Topology):
-        topo = F
-        return as_vertices(V, topo.n_vertices), topo.F, topo
-    V = as_vertices(V)
-    F = as_faces(F, V.shape[0])
-    topo = Topology(F, V.shape[0]) if need_topology else None
-    return V, F, topo
-
-
 _THREADS: int | None = None  # DDG_NUM_THREADS, read once at the first parallel call
-
-
-def _mesh_scaled(V, F, need_topology: bool = False, connectivity: bool = False):
-    """:func:`_mesh` with ``V`` rescaled by an exact power of two: ``(V / 2**e, F, topo, e)``.
-
-    With ``connectivity`` a plain face array must pass :func:`ddg.mesh.check_connectivity`
-    (the checks of :class:`~ddg.Topology`, without building one); a Topology passed them
-    when it was built.
-
-    ``e`` is 0 for all but extreme coordinates (beyond about 1e+-38, see
-    :func:`ddg.mesh._vertices_and_exponent`), where the products of coordinate
-    differences the formulas form would overflow or underflow. A quantity computed from
-    the returned positions is turned back with :func:`ddg.mesh._unscale`.
-    """
-    if isinstance(F, Topology):
-        V, e = _scaled_vertices(V, F.n_vertices)
-        return V, F.F, F, e
-    V, e = _scaled_vertices(V)
-    if need_topology:
-        topo = Topology(F, V.shape[0])
-        return V, topo.F, topo, e
-    F = check_connectivity(F, V.shape[0]) if connectivity else as_faces(F, V.shape[0])
-    return V, F, None, e
 
 
 def _threads() -> int:
@@ -176,7 +136,7 @@ def _face_quantities(V, F, *, cross=False, dots=False, sqlen=False, unit=False):
     r"""Per-face ``2 A_f`` and, on request, the cross product, corner dots, squared lengths.
 
     One compiled pass over the faces (:func:`ddg._kernels.face_kernel`), split over
-    threads on large meshes. ``V`` and ``F`` as returned by :func:`_mesh`.
+    threads on large meshes. ``V`` and ``F`` as returned by :func:`~ddg.mesh.as_mesh`.
 
     Returns a dict with ``"dbl"`` (m,) = ``2 A_f`` and, as requested, ``"cross"``
     (m, 3) = :math:`(x_j - x_i) \times (x_k - x_i)` (with ``unit``, divided by ``2 A_f``:
@@ -204,7 +164,7 @@ def _face_quantities(V, F, *, cross=False, dots=False, sqlen=False, unit=False):
 
 
 def _scaled_areas(V, F, scale: float) -> np.ndarray:
-    """``scale * 2 A_f`` for every face, shape (m,); ``V``, ``F`` as returned by :func:`_mesh`."""
+    """``scale * 2 A_f`` for every face, shape (m,); ``V``, ``F`` as returned by :func:`~ddg.mesh.as_mesh`."""
     out = np.empty(F.shape[0])
 
     def kernel(lo, hi):
@@ -244,13 +204,13 @@ def face_areas(V, F) -> np.ndarray:
     >>> ddg.face_areas(V, [[0, 1, 2]])
     array([0.5])
     """
-    V, F, _, e = _mesh_scaled(V, F)
+    V, F, _, e = as_scaled_mesh(V, F)
     return _unscale(_scaled_areas(V, F, 0.5), 2, e, "the face areas")
 
 
 def surface_area(V, F) -> float:
     """Total area ``sum_f A_f`` of the mesh (length²)."""
-    V, F, _, e = _mesh_scaled(V, F)
+    V, F, _, e = as_scaled_mesh(V, F)
     return float(_unscale(np.array([_scaled_areas(V, F, 0.5).sum()]), 2, e, "the surface area")[0])
 
 
@@ -286,7 +246,7 @@ def face_normals(V, F) -> np.ndarray:
     >>> ddg.face_normals(V, [[0, 1, 2]])
     array([[0., 0., 1.]])
     """
-    V, F, _, _ = _mesh_scaled(V, F)
+    V, F, _, _ = as_scaled_mesh(V, F)
     q = _face_quantities(V, F, cross=True, unit=True)
     if not (q["dbl"] > 0).all():
         raise _zero_area_error(q["dbl"], "the face normal")
@@ -302,7 +262,7 @@ def face_edge_vectors(V, F) -> np.ndarray:
         ``E[f, c] = x[F[f, (c+2)%3]] - x[F[f, (c+1)%3]]``: the halfedge opposite corner
         ``c``, counter-clockwise, so ``E[f].sum(axis=0) == 0``.
     """
-    V, F, _, e = _mesh_scaled(V, F)
+    V, F, _, e = as_scaled_mesh(V, F)
     X = V[F]
     return _unscale(X[:, [2, 0, 1]] - X[:, [1, 2, 0]], 1, e, "the edge vectors")
 
@@ -313,14 +273,14 @@ def face_edge_lengths(V, F) -> np.ndarray:
     The intrinsic description of the mesh: every quantity of the chapter "Normals and
     local averaging" except normals can be computed from these lengths alone.
     """
-    V, F, _, e = _mesh_scaled(V, F)
+    V, F, _, e = as_scaled_mesh(V, F)
     E = face_edge_vectors(V, F)
     return _unscale(np.sqrt(np.einsum("fci,fci->fc", E, E)), 1, e, "the edge lengths")
 
 
 def edge_lengths(V, F) -> np.ndarray:
     """Length of every unique edge, in the order of ``Topology.edges``, shape ``(n_e,)``."""
-    V, _, topo, s = _mesh_scaled(V, F, need_topology=True)
+    V, _, topo, s = as_scaled_mesh(V, F, need_topology=True)
     e = topo.edges
     d = V[e[:, 1]] - V[e[:, 0]]
     return _unscale(np.sqrt(np.einsum("ei,ei->e", d, d)), 1, s, "the edge lengths")
@@ -343,7 +303,7 @@ def corner_angles(V, F) -> np.ndarray:
     >>> np.degrees(ddg.corner_angles(V, [[0, 1, 2]])).round(6)
     array([[90., 45., 45.]])
     """
-    V, F, _, _ = _mesh_scaled(V, F)
+    V, F, _, _ = as_scaled_mesh(V, F)
     q = _face_quantities(V, F, dots=True)
     # |a x b| is twice the face area at each of the three corners
     return np.arctan2(q["dbl"][:, None], q["dots"])
@@ -361,7 +321,7 @@ def corner_cotangents(V, F) -> np.ndarray:
     MeshError
         On zero-area faces (named), where the cotangent is infinite.
     """
-    V, F, _, _ = _mesh_scaled(V, F)
+    V, F, _, _ = as_scaled_mesh(V, F)
     q = _face_quantities(V, F, dots=True)
     if not (q["dbl"] > 0).all():
         raise _zero_area_error(q["dbl"], "the corner cotangent")
@@ -405,7 +365,7 @@ def vertex_normals(V, F, weighting: str = "angle") -> np.ndarray:
     """
     if weighting not in _WEIGHTINGS:
         raise ValueError(f"weighting must be one of {_WEIGHTINGS}, got {weighting!r}")
-    V, F, _, _ = _mesh_scaled(V, F, connectivity=True)
+    V, F, _, _ = as_scaled_mesh(V, F, connectivity=True)
     out = _vertex_normal_sums(V, F, _WEIGHTINGS.index(weighting))
     if _kernels.normalize_rows(out):
         bad = np.flatnonzero(~(np.abs(out).sum(axis=1) > 0))
@@ -480,7 +440,7 @@ def dihedral_angles(V, F, signed: bool = False) -> np.ndarray:
     >>> np.degrees(ddg.dihedral_angles(V, F, signed=True)).round(4)  # convex: all positive
     array([109.4712, 109.4712, 109.4712, 109.4712, 109.4712, 109.4712])
     """
-    V, F, topo, _ = _mesh_scaled(V, F, need_topology=True)
+    V, F, topo, _ = as_scaled_mesh(V, F, need_topology=True)
     N = face_normals(V, topo)
     ef = topo.edge_faces
     inner = topo.interior_edges
@@ -542,7 +502,7 @@ def vertex_areas(V, F, kind: str = "mixed") -> np.ndarray:
     """
     if kind not in _AREA_KINDS:
         raise ValueError(f"kind must be one of {_AREA_KINDS}, got {kind!r}")
-    V, F, _, e = _mesh_scaled(V, F, connectivity=True)
+    V, F, _, e = as_scaled_mesh(V, F, connectivity=True)
     n = V.shape[0]
     what = f"the {kind} vertex areas"
     if kind == "barycentric":

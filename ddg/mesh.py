@@ -67,6 +67,8 @@ __all__ = [
     "MeshReport",
     "Topology",
     "as_faces",
+    "as_mesh",
+    "as_scaled_mesh",
     "as_vertices",
     "check_connectivity",
     "inspect_mesh",
@@ -1006,3 +1008,48 @@ class Topology:
     def interior_edges(self) -> np.ndarray:
         """Indices of the edges with two faces."""
         return self._cached("ie", lambda: _readonly(np.flatnonzero(~self.is_boundary_edge)))
+
+
+def as_mesh(V, F, need_topology: bool = False):
+    """The shared input check of every ``(V, F)`` function: return ``(V, F, topo)``.
+
+    ``F`` may be a face array or a :class:`Topology`. With a face array only the cheap
+    checks run (:func:`as_vertices`, :func:`as_faces`: shapes, dtypes, finite
+    coordinates, indices in range); a Topology passed its connectivity checks when it
+    was built, so only ``V`` is checked against it.
+
+    ``V`` comes back C-contiguous float64 and ``F`` C-contiguous int64 (see
+    :func:`~ddg.mesh.as_vertices`, :func:`~ddg.mesh.as_faces`), as the compiled kernels of
+    :mod:`ddg._kernels` take them. ``topo`` is the given Topology, a new one when
+    ``need_topology``, or ``None``.
+    """
+    if isinstance(F, Topology):
+        topo = F
+        return as_vertices(V, topo.n_vertices), topo.F, topo
+    V = as_vertices(V)
+    F = as_faces(F, V.shape[0])
+    topo = Topology(F, V.shape[0]) if need_topology else None
+    return V, F, topo
+
+
+def as_scaled_mesh(V, F, need_topology: bool = False, connectivity: bool = False):
+    """:func:`as_mesh` with ``V`` rescaled by an exact power of two: ``(V / 2**e, F, topo, e)``.
+
+    With ``connectivity`` a plain face array must pass :func:`check_connectivity`
+    (the checks of :class:`~ddg.Topology`, without building one); a Topology passed them
+    when it was built.
+
+    ``e`` is 0 for all but extreme coordinates (beyond about 1e+-38, see
+    :func:`_vertices_and_exponent`), where the products of coordinate
+    differences the formulas form would overflow or underflow. A quantity computed from
+    the returned positions is turned back with :func:`_unscale`.
+    """
+    if isinstance(F, Topology):
+        V, e = _scaled_vertices(V, F.n_vertices)
+        return V, F.F, F, e
+    V, e = _scaled_vertices(V)
+    if need_topology:
+        topo = Topology(F, V.shape[0])
+        return V, topo.F, topo, e
+    F = check_connectivity(F, V.shape[0]) if connectivity else as_faces(F, V.shape[0])
+    return V, F, None, e

@@ -25,8 +25,8 @@ import scipy.sparse.linalg as spla
 
 from . import _kernels
 from .errors import MeshError
-from .geometry import _face_quantities, _mesh, _mesh_scaled, _scaled_areas, _zero_area_error, vertex_areas
-from .mesh import Topology, _group_halfedges, _listing, _scaled_vertices, _unscale, as_faces, check_connectivity
+from .geometry import _face_quantities, _scaled_areas, _zero_area_error, vertex_areas
+from .mesh import Topology, _group_halfedges, _listing, _scaled_vertices, _unscale, as_faces, as_mesh, as_scaled_mesh, check_connectivity
 
 __all__ = [
     "ImplicitDiffusion",
@@ -215,7 +215,7 @@ def cotan_laplacian(V, F) -> sp.csr_matrix:
         cot = _cot_from_quantities(_face_quantities(V, F, dots=True), "the cotan Laplacian")
         w = 0.5 * np.bincount(he_edge, weights=cot.reshape(-1), minlength=len(edges))
         return pat.assemble(w)
-    V, F, _, _ = _mesh_scaled(V, F, connectivity=True)
+    V, F, _, _ = as_scaled_mesh(V, F, connectivity=True)
     n = V.shape[0]
     cot = _cot_from_quantities(_face_quantities(V, F, dots=True), "the cotan Laplacian")
     if 6 * F.shape[0] + n >= 2**31:  # pragma: no cover - int32 indices would overflow
@@ -327,7 +327,7 @@ def uniform_laplacian(F, normalized: bool = True, n_vertices: int | None = None)
 
 def distance_weights(V, F) -> np.ndarray:
     r"""Distance weights :math:`w_{ij} = 1/\lVert x_j - x_i\rVert^2` (lecture 000), per edge."""
-    V, F, topo, e = _mesh_scaled(V, F, need_topology=True)
+    V, F, topo, e = as_scaled_mesh(V, F, need_topology=True)
     d = V[topo.edges[:, 1]] - V[topo.edges[:, 0]]
     l2 = np.einsum("ei,ei->e", d, d)
     if not (l2 > 0).all():
@@ -347,7 +347,7 @@ def mean_value_weights(V, F) -> sp.csr_matrix:
     W : (n, n) csr_matrix
         Zero diagonal. Normalize with :func:`averaging_operator`.
     """
-    V, F, topo, e = _mesh_scaled(V, F, need_topology=True)
+    V, F, topo, e = as_scaled_mesh(V, F, need_topology=True)
     q = _face_quantities(V, F, dots=True, sqlen=True)
     theta = np.arctan2(q["dbl"][:, None], q["dots"])
     if not (q["dbl"] > 0).all():
@@ -425,7 +425,7 @@ def crouzeix_raviart_laplacian(V, F):
         :math:`\int\varphi_E\varphi_{E'} = \delta_{EE'}\,(A_T + A_{T'})/3`: the CR basis is
         orthogonal on every triangle, so this mass matrix is exact, not lumped.
     """
-    V, F, topo, e = _mesh_scaled(V, F, need_topology=True)
+    V, F, topo, e = as_scaled_mesh(V, F, need_topology=True)
     q = _face_quantities(V, F, dots=True)
     cot = _cot_from_quantities(q, "the Crouzeix-Raviart Laplacian")
     E = topo.face_edges  # E[f, c]: edge opposite corner c
@@ -541,7 +541,7 @@ def laplace_beltrami(V, F, f, mass: str = "mixed"):
     if f.ndim not in (1, 2) or f.shape[0] != L.shape[0]:
         raise ValueError(f"f must have shape ({L.shape[0]},) or ({L.shape[0]}, k), got {f.shape}")
     if isinstance(mass, str):  # computed from rescaled positions: exact at any scale
-        Vs, _, _, e = _mesh_scaled(V, F)
+        Vs, _, _, e = as_scaled_mesh(V, F)
         m = _lumped(Vs, F, mass, L.shape[0])
     else:
         m, e = _lumped(V, F, mass, L.shape[0]), 0
@@ -573,7 +573,7 @@ def barycentric_coordinates(V, F, faces, points) -> np.ndarray:
     -------
     lam : (k, 3) float array, rows sum to 1
     """
-    V, F, _, e = _mesh_scaled(V, F)
+    V, F, _, e = as_scaled_mesh(V, F)
     faces = np.asarray(faces, dtype=np.int64).reshape(-1)
     P = np.ldexp(np.asarray(points, dtype=float).reshape(-1, 3), -e)  # as V: exact
     if len(P) != len(faces):
@@ -640,7 +640,7 @@ def hat_function_gradients(V, F) -> np.ndarray:
     grad : (m, 3, 3) float array
         ``grad[f, c]`` is :math:`\nabla B_{F[f, c]}` on face ``f`` (units 1/length).
     """
-    V, F, _, e = _mesh_scaled(V, F)
+    V, F, _, e = as_scaled_mesh(V, F)
     return _unscale(_hat_gradients(V, F), -1, e, "the hat-function gradients")
 
 
@@ -666,7 +666,7 @@ def face_gradient(V, F, f) -> np.ndarray:
     -------
     g : (m, 3) float array (units of ``f`` per length), tangent to each face.
     """
-    V, F, _, e = _mesh_scaled(V, F)
+    V, F, _, e = as_scaled_mesh(V, F)
     f = np.asarray(f, dtype=float)
     if f.shape != (len(V),):
         raise ValueError(f"f must have shape ({len(V)},), got {f.shape}")
@@ -687,7 +687,7 @@ def gradient_operator(V, F) -> sp.csr_matrix:
     ``(G @ u).reshape(3, m).T == face_gradient(V, F, u)``. With the face-area matrix
     :math:`M_F = \operatorname{diag}(A, A, A)`, :math:`L_w = -G^\top M_F G`.
     """
-    V, F, _, e = _mesh_scaled(V, F)
+    V, F, _, e = as_scaled_mesh(V, F)
     return _unscale(_gradient_operator(V, F), -1, e, "the gradient operator")
 
 
@@ -708,7 +708,7 @@ def divergence_operator(V, F) -> sp.csr_matrix:
     divergence at every vertex (weak form: :math:`\int_M \nabla\varphi_i\cdot X` with a sign),
     and :math:`D G = L_w`.
     """
-    V, F, _, e = _mesh_scaled(V, F, connectivity=True)
+    V, F, _, e = as_scaled_mesh(V, F, connectivity=True)
     G = _gradient_operator(V, F)
     A = _scaled_areas(V, F, 0.5)
     return _unscale((-(G.T @ sp.diags(np.tile(A, 3)))).tocsr(), 1, e, "the divergence operator")
@@ -717,7 +717,7 @@ def divergence_operator(V, F) -> sp.csr_matrix:
 def edge_gradient(V, F, f) -> np.ndarray:
     r"""Directional derivative along every edge: :math:`(f_j - f_i)/\lVert x_j - x_i\rVert`
     for ``Topology.edges`` ``(i, j)`` (lecture 000's finite difference), shape ``(n_e,)``."""
-    V, F, topo, e = _mesh_scaled(V, F, need_topology=True)
+    V, F, topo, e = as_scaled_mesh(V, F, need_topology=True)
     f = np.asarray(f, dtype=float)
     if f.shape != (len(V),):
         raise ValueError(f"f must have shape ({len(V)},), got {f.shape}")
@@ -728,7 +728,7 @@ def edge_gradient(V, F, f) -> np.ndarray:
 def vertex_gradient(V, F, f) -> np.ndarray:
     r"""Area-weighted average of the face gradients around every vertex, shape ``(n, 3)``:
     :math:`\nabla f(v) = \sum_{T\ni v} A_T\nabla f|_T / \sum_{T\ni v} A_T`."""
-    V, F, _, e = _mesh_scaled(V, F, connectivity=True)
+    V, F, _, e = as_scaled_mesh(V, F, connectivity=True)
     g = face_gradient(V, F, f)
     A = _scaled_areas(V, F, 0.5)
     n = len(V)
@@ -740,7 +740,7 @@ def vertex_gradient(V, F, f) -> np.ndarray:
 
 def dirichlet_energy(V, F, f) -> float:
     r"""Dirichlet energy :math:`E(f) = \tfrac12\int_M\lVert\nabla f\rVert^2 dA = -\tfrac12 f^\top L_w f`."""
-    V, F, _, _ = _mesh_scaled(V, F)  # the energy is scale-invariant
+    V, F, _, _ = as_scaled_mesh(V, F)  # the energy is scale-invariant
     f = np.asarray(f, dtype=float)
     if f.shape != (len(V),):
         raise ValueError(f"f must have shape ({len(V)},), got {f.shape}")
@@ -825,7 +825,7 @@ def solve_poisson(V, F, b, *, dirichlet=None, mass: str = "mixed", solver: str =
         data on a connected component), or, on a closed mesh, the right-hand side does not
         integrate to zero (:math:`\mathbf 1^\top M b \ne 0`: no solution exists).
     """
-    V, F, topo = _mesh(V, F, need_topology=True)
+    V, F, topo = as_mesh(V, F, need_topology=True)
     b = np.asarray(b, dtype=float)
     n = len(V)
     if b.ndim not in (1, 2) or b.shape[0] != n:
@@ -912,7 +912,7 @@ class ImplicitDiffusion:
         t = float(t)
         if not (t > 0 and np.isfinite(t)):
             raise ValueError(f"time step must be positive and finite, got {t}")
-        V, F, topo = _mesh(V, F, need_topology=True)
+        V, F, topo = as_mesh(V, F, need_topology=True)
         self.t = t
         self.L = cotan_laplacian(V, topo)
         self.M = mass_matrix(V, topo, mass).tocsr()
@@ -947,7 +947,7 @@ def implicit_curvature_flow(V, F, t: float, steps: int = 1, *, mass: str = "bary
     X : (n, 3) float array, the positions after ``steps`` steps.
     """
     steps = _count("steps", steps)
-    V, F, topo, e = _mesh_scaled(V, F, need_topology=True)
+    V, F, topo, e = as_scaled_mesh(V, F, need_topology=True)
     t = float(t)
     if not (t > 0 and np.isfinite(t)):
         raise ValueError(f"time step must be positive and finite, got {t}")
@@ -994,7 +994,7 @@ def face_jacobians(V, F) -> np.ndarray:
     >>> ddg.face_jacobians(V, [[0, 1, 2]])[0].tolist()
     [[2.0, 0.0], [0.0, 1.0], [0.0, 0.0]]
     """
-    V, F, _ = _mesh(V, F)
+    V, F, _ = as_mesh(V, F)
     X = V[F]
     return np.stack([X[:, 1] - X[:, 0], X[:, 2] - X[:, 0]], axis=2)
 
@@ -1109,7 +1109,7 @@ def face_gradient_from_metric(V, F, f) -> np.ndarray:
     >>> ddg.face_gradient_from_metric(V, [[0, 1, 2]], [0.0, 2.0, 1.0]).tolist()
     [[1.0, 1.0, 0.0]]
     """
-    V, F, _ = _mesh(V, F)
+    V, F, _ = as_mesh(V, F)
     f = np.asarray(f, dtype=float)
     if f.shape != (len(V),):
         raise ValueError(f"f must have shape ({len(V)},), got {f.shape}")
