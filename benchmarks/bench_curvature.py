@@ -72,14 +72,14 @@ def accuracy(ns):
     import trimesh
     from trimesh.curvature import discrete_gaussian_curvature_measure, discrete_mean_curvature_measure
 
-    T = ddg.Torus(1.0, 0.4)
+    T = ddg.ExactTorus(1.0, 0.4)
     rows = []
     for n in ns:
         V, F = ddg.torus(1.0, 0.4, 2 * n, n, diagonal="random", seed=1)
         ex = dict(zip(("k1", "k2"), T.principal_curvatures(V)), K=T.gaussian_curvature(V), H=T.mean_curvature(V))
         k1, k2 = ddg.principal_curvatures(V, F, clip=True)
         methods = {"ddg (angle defect, cotan H)": dict(k1=k1, k2=k2, K=ddg.gaussian_curvature(V, F),
-                                                     H=ddg.mean_curvature(V, F))}
+                                                     H=ddg.cotan_mean_curvature(V, F))}
         _, _, PV1, PV2, _ = igl.principal_curvature(V, F)
         # igl returns max and min curvature magnitudes with its own normal orientation
         lo, hi = np.minimum(PV1, PV2), np.maximum(PV1, PV2)

@@ -9,7 +9,7 @@ level) and :math:`O(m)` memory; a query visits :math:`O(\log m)` boxes on typica
 meshes, never holding more than one candidate.
 
 The point–triangle formula is Ericson's region test (Real-Time Collision Detection,
-§5.1.5), the same as :func:`ddg.convergence.point_triangle_closest`, whose plain NumPy
+§5.1.5), the same as :func:`ddg.point_triangle_closest`, whose plain NumPy
 version is the reference these kernels are tested against. Triangles of zero area (a
 repeated vertex index, collinear corners) are segments or points: their closest point is
 taken on the nearest of the three edges. So are slivers whose corner angle at the first
@@ -25,7 +25,6 @@ threads.
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 

@@ -5,7 +5,7 @@ one array pass at a time (nine gathers, about twenty temporaries) and scatters w
 single-threaded ``bincount``; libigl runs one fused loop. These kernels are that fused
 loop, compiled by Numba: one pass over the faces per quantity, no temporaries. They take
 validated, C-contiguous ``float64`` positions and ``int64`` faces (the public functions in
-:mod:`ddg.geometry` and :mod:`ddg.operators` check and convert their input first) and
+:mod:`ddg.geometry` and :mod:`ddg.laplacians` check and convert their input first) and
 release the GIL, so :func:`ddg.geometry._face_quantities` runs them on several threads.
 
 The formulas are those of the public functions that call them, which document them and

@@ -287,7 +287,7 @@ def normalize_rows(X):
 
 
 # --------------------------------------------------------------------------------------
-# the cotan matrix (ddg.operators.cotan_laplacian)
+# the cotan matrix (ddg.laplacians.cotan_laplacian)
 # --------------------------------------------------------------------------------------
 
 def cotan_csr(F, cot, n):
@@ -466,10 +466,10 @@ def closest_on_triangle(P, A, B, C):
 
     Ericson's region test (Real-Time Collision Detection, §5.1.5), with faces of zero area
     and slivers handled on their edges: the plain NumPy version is the public
-    :func:`ddg.convergence.point_triangle_closest`, which documents it; the kernel
+    :func:`ddg.geometry.point_triangle_closest`, which documents it; the kernel
     ``ddg._bvh.closest_on_triangle`` does the same for one point.
     """
-    from .convergence import point_triangle_closest
+    from .geometry import point_triangle_closest
 
     return point_triangle_closest(P, A, B, C)
 

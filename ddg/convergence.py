@@ -1,27 +1,37 @@
 r"""Distances between meshes and surfaces and the quantities of convergence theory
-(chapter "Convergence of discrete geometry", lecture 004 §3.3).
+(chapter "Convergence of discrete geometry", lecture 004 §3.3–3.4).
 
-* exact point–triangle distances (Ericson's region test) and point-to-mesh distances
-  found with a compiled bounding-volume hierarchy over the faces (``ddg._bvh``);
 * the Hausdorff distance (Def. 3.10) between meshes, point sets, and a mesh and an
-  analytic surface (any object with ``closest_point``, e.g. :class:`ddg.Sphere`): from
-  vertices (libigl's ``hausdorff``), from samples, or between the surfaces to a tolerance;
+  analytic surface (any object with ``closest_point``, e.g. :class:`ddg.ExactSphere`): from
+  vertices (libigl's ``hausdorff``), from samples, or between the surfaces to a tolerance,
+  with the point-to-mesh queries of :func:`ddg.closest_points_on_mesh`;
 * normal deviation between a mesh and a surface;
 * for a mesh that is a normal graph over a smooth surface (Def. 3.7): the metric distortion
   tensor :math:`A` (Def. 3.8) and the factors :math:`P, Q` of the geometric splitting
   :math:`A = PQ^{-1}P` (Thm. 3.9), per triangle;
-* the closed-form area of the Schwarz lantern.
+* the closed-form area and Hausdorff distance of the Schwarz lantern;
+* symmetric quadrature rules on a triangle (degree 1, 2, 4) and the discrete :math:`H^{-1}`
+  error of the weak mean curvature functional (Def. 3.14, Thm. 3.15–3.16);
+* the length :math:`\lVert E\cap B\rVert` of every edge inside a ball (the
+  Cohen-Steiner–Morvan estimate, Thm. 3.20).
+
+Conventions: :func:`weak_mean_curvature_error` follows lecture 004,
+:math:`\vec H = (\kappa_1 + \kappa_2)\,n = -\Delta_S\,\mathrm{id}` — twice the book's
+:math:`H = (\kappa_1 + \kappa_2)/2` of :func:`ddg.mean_curvature_normal` (its docstring
+says where the factor enters).
 """
 
 from __future__ import annotations
 
 import numpy as np
+import scipy.sparse.linalg as spla
 
-from .geometry import face_normals
+from .geometry import _FaceTree, _pow2_exponent, face_normals
+from .laplacians import cotan_laplacian, mass_matrix
 from .mesh import as_mesh, as_vertices
 
 __all__ = [
-    "closest_points_on_mesh",
+    "edge_ball_lengths",
     "geometric_splitting",
     "hausdorff_distance",
     "lantern_area",
@@ -29,7 +39,8 @@ __all__ = [
     "mesh_samples",
     "metric_distortion",
     "normal_deviation",
-    "point_triangle_closest",
+    "triangle_quadrature",
+    "weak_mean_curvature_error",
 ]
 
 
@@ -57,162 +68,6 @@ def lantern_hausdorff_distance(n: int, radius: float = 1.0) -> float:
     return float(radius * (1 - np.cos(np.pi / n)))
 
 
-# --------------------------------------------------------------------------------------
-# point-triangle distances
-# --------------------------------------------------------------------------------------
-
-def point_triangle_closest(P, A, B, C) -> np.ndarray:
-    r"""Closest point of triangle ``(A[k], B[k], C[k])`` to ``P[k]``, for every ``k``.
-
-    Ericson's region test (Real-Time Collision Detection, §5.1.5): the closest point lies in
-    one of seven Voronoi regions of the triangle (three vertices, three edges, the face).
-    A triangle of zero area (a repeated corner, collinear corners) is a segment or a
-    point; its closest point is taken on the nearest of its three edges, and so is that of
-    a sliver with :math:`\sin\theta \le 64\varepsilon` at corner ``A`` (where the
-    region test cancels; the triangle is within rounding of its edges).
-
-    This plain NumPy version is the reference of the compiled kernel behind
-    :func:`closest_points_on_mesh` (``ddg._bvh.closest_on_triangle``, same formula, one
-    point at a time); the tests compare the two.
-
-    Parameters
-    ----------
-    P, A, B, C : (k, 3) array_like
-
-    Returns
-    -------
-    Q : (k, 3) float array, the closest points (exact up to rounding).
-    """
-    P, A, B, C = (np.asarray(x, dtype=float) for x in (P, A, B, C))
-    ab, ac, ap = B - A, C - A, P - A
-    dot = lambda x, y: np.einsum("ki,ki->k", x, y)  # noqa: E731
-    d1, d2 = dot(ab, ap), dot(ac, ap)
-    bp = P - B
-    d3, d4 = dot(ab, bp), dot(ac, bp)
-    cp = P - C
-    d5, d6 = dot(ab, cp), dot(ac, cp)
-    vc = d1 * d4 - d3 * d2
-    vb = d5 * d2 - d1 * d6
-    va = d3 * d6 - d5 * d4
-    with np.errstate(divide="ignore", invalid="ignore"):
-        v_ab = d1 / (d1 - d3)
-        w_ac = d2 / (d2 - d6)
-        w_bc = (d4 - d3) / ((d4 - d3) + (d5 - d6))
-        denom = va + vb + vc
-        Q = A + ab * (vb / denom)[:, None] + ac * (vc / denom)[:, None]  # inside the face
-    regions = [
-        (d1 <= 0) & (d2 <= 0), (d3 >= 0) & (d4 <= d3), (vc <= 0) & (d1 >= 0) & (d3 <= 0),
-        (d6 >= 0) & (d5 <= d6), (vb <= 0) & (d2 >= 0) & (d6 <= 0),
-        (va <= 0) & ((d4 - d3) >= 0) & ((d5 - d6) >= 0),
-    ]
-    points = [A, B, A + ab * v_ab[:, None], C, A + ac * w_ac[:, None], B + (C - B) * w_bc[:, None]]
-    from ._bvh import SLIVER
-
-    degenerate = (np.cross(ab, ac) ** 2).sum(axis=1) <= SLIVER * dot(ab, ab) * dot(ac, ac)
-    done = degenerate.copy()
-    for mask, pts in zip(regions, points):
-        take = mask & ~done
-        Q[take] = pts[take]
-        done |= take
-    edges = degenerate | (~done & ~(denom > 0))  # zero area, or rounding on a sliver
-    if edges.any():
-        Q[edges] = _nearest_edge_point(P[edges], A[edges], B[edges], C[edges])
-    return Q
-
-
-def _segment_closest(P, A, B):
-    """Closest point of the segments ``[A[k], B[k]]`` (possibly points) to ``P[k]``."""
-    u = B - A
-    uu = np.einsum("ki,ki->k", u, u)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = np.where(uu > 0, np.einsum("ki,ki->k", P - A, u) / uu, 0.0)
-    return A + np.clip(t, 0.0, 1.0)[:, None] * u
-
-
-def _nearest_edge_point(P, A, B, C):
-    """Closest point to ``P[k]`` on the three edges of triangle ``k`` (first edge on ties)."""
-    Q = np.stack([_segment_closest(P, A, B), _segment_closest(P, B, C), _segment_closest(P, C, A)])
-    d = ((Q - P) ** 2).sum(axis=2)
-    return Q[d.argmin(axis=0), np.arange(len(P))]
-
-
-def _pow2_exponent(*arrays) -> int:
-    """Exponent ``e`` with ``max |x| * 2**-e`` in ``[0.5, 1)`` over all the arrays (0 when
-    all are zero). Scaling by a power of two is exact, so distances computed on the scaled
-    coordinates and scaled back are the distances of the originals, without the overflow
-    (beyond about 1e154) or underflow (below about 1e-154) of squared lengths."""
-    m = max(float(np.abs(a).max()) if a.size else 0.0 for a in arrays)
-    return int(np.frexp(m)[1]) if m > 0 else 0
-
-
-class _FaceTree:
-    """Bounding-volume hierarchy over the faces of ``(V, F)`` (validated, already scaled)."""
-
-    def __init__(self, V, F):
-        from . import _bvh
-
-        X = V[F]
-        self.V, self.F = V, F
-        self.nodes = _bvh.build(np.ascontiguousarray(X.min(axis=1)), np.ascontiguousarray(X.max(axis=1)))
-
-    def closest(self, P):
-        """Closest points, faces and distances of ``P`` (k, 3) on the surface."""
-        from . import _bvh
-        from .geometry import _run_blocks
-
-        P = np.ascontiguousarray(P, dtype=np.float64)
-        Q = np.empty_like(P)
-        face = np.empty(len(P), dtype=np.int64)
-        d2 = np.empty(len(P))
-        _run_blocks(lambda lo, hi: _bvh.closest_points(P, self.V, self.F, *self.nodes, lo, hi, Q, face, d2),
-                    len(P))
-        return Q, face, np.sqrt(d2)
-
-    def upper_bounds(self, T, hint):
-        """For triangles ``T`` (k, 3, 3): an upper bound of the distance from every point of
-        ``T[k]`` to the surface (see ``ddg._bvh.triangle_upper_bounds``); ``hint`` (k, 3)
-        are faces to try first (the nearest faces of the corners)."""
-        from . import _bvh
-        from .geometry import _run_blocks
-
-        T = np.ascontiguousarray(T, dtype=np.float64)
-        hint = np.ascontiguousarray(hint, dtype=np.int64)
-        out = np.empty(len(T))
-        _run_blocks(lambda lo, hi: _bvh.triangle_upper_bounds(T, hint, self.V, self.F, *self.nodes,
-                                                              lo, hi, out), len(T))
-        return np.sqrt(out)
-
-
-def closest_points_on_mesh(P, V, F):
-    r"""Exact closest points of the surface ``(V, F)`` to the points ``P``.
-
-    A bounding-volume hierarchy over the faces (``ddg._bvh``: boxes split at the median,
-    nearest child first, a subtree skipped once its box is farther than the best face
-    found) finds the nearest face of every point by branch and bound; the point–face
-    distance is that of :func:`point_triangle_closest`. Time :math:`O((m + k)\log m)` on
-    typical meshes, memory :math:`O(m + k)` for ``m`` faces and ``k`` points. Coordinates
-    are scaled by a power of two (exact) before squaring, so any finite scale works.
-
-    Parameters
-    ----------
-    P : (k, 3) array_like
-    V : (n, 3) array_like
-    F : (m, 3) int array_like or :class:`ddg.Topology`
-        Faces may be degenerate (zero area, repeated indices): they count as segments.
-
-    Returns
-    -------
-    Q : (k, 3) float array, closest points
-    face : (k,) int array, the face each one lies on (the first one on exact ties)
-    dist : (k,) float array
-    """
-    V, F, _ = as_mesh(V, F)
-    P = as_vertices(P)
-    e = _pow2_exponent(V, P)
-    Q, face, dist = _FaceTree(np.ldexp(V, -e), F).closest(np.ldexp(P, -e))
-    return np.ldexp(Q, e), face, np.ldexp(dist, e)
-
-
 def mesh_samples(V, F, per_edge: int = 0) -> np.ndarray:
     """Points on the mesh: the vertices and, with ``per_edge = k > 0``, the points of the
     ``k``-fold regular barycentric subdivision of every face (edges included), ``(s, 3)``.
@@ -236,6 +91,8 @@ def _is_mesh(x) -> bool:
 
 
 _MAX_ACTIVE = 1 << 21  # triangles kept at one level of the branch and bound (~150 MB)
+
+
 _MAX_LEVELS = 60
 
 
@@ -330,7 +187,7 @@ def hausdorff_distance(A, B, *, per_edge: int = 0, surface_samples=None, tol=Non
     Parameters
     ----------
     A, B : ``(V, F)`` tuples, ``(k, 3)`` point arrays, or (``B`` only) an analytic surface
-        with a ``closest_point`` method (:class:`ddg.Sphere`, :class:`ddg.Cylinder`, ...).
+        with a ``closest_point`` method (:class:`ddg.ExactSphere`, :class:`ddg.ExactCylinder`, ...).
     per_edge : int
         Samples on the "sup" side, see above.
     surface_samples : (s, 3) array, optional
@@ -486,4 +343,198 @@ def metric_distortion(V, F, surface, eps: float = 1e-6, points=None):
     return np.linalg.inv(M @ np.swapaxes(M, 1, 2))
 
 
+_RULES = {
+    1: (np.array([[1 / 3, 1 / 3, 1 / 3]]), np.array([1.0])),
+    2: (np.array([[2 / 3, 1 / 6, 1 / 6], [1 / 6, 2 / 3, 1 / 6], [1 / 6, 1 / 6, 2 / 3]]),
+        np.full(3, 1 / 3)),
+}
 
+
+_a, _b = 0.445948490915965, 0.091576213509771
+
+
+_wa, _wb = 0.223381589678011, 0.109951743655322
+
+
+_RULES[4] = (np.array([[1 - 2 * _a, _a, _a], [_a, 1 - 2 * _a, _a], [_a, _a, 1 - 2 * _a],
+                       [1 - 2 * _b, _b, _b], [_b, 1 - 2 * _b, _b], [_b, _b, 1 - 2 * _b]]),
+             np.array([_wa, _wa, _wa, _wb, _wb, _wb]))
+
+
+def triangle_quadrature(degree: int = 4):
+    r"""A symmetric quadrature rule on a triangle, exact for polynomials of the given degree.
+
+    Parameters
+    ----------
+    degree : {1, 2, 4}
+        1: the centroid; 2: the three points :math:`(2/3, 1/6, 1/6)`; 4: Dunavant's six-point
+        rule.
+
+    Returns
+    -------
+    lam : (q, 3) float array
+        Barycentric coordinates of the nodes.
+    w : (q,) float array
+        Weights, summing to 1 (multiply by the triangle's area).
+
+    Examples
+    --------
+    >>> lam, w = triangle_quadrature(4)
+    >>> lam.shape, round(float(w.sum()), 12)
+    ((6, 3), 1.0)
+    """
+    if degree not in _RULES:
+        raise ValueError(f"degree must be one of {sorted(_RULES)}, got {degree!r}")
+    lam, w = _RULES[degree]
+    w = w / w.sum()
+    return lam.copy(), w.copy()
+
+
+def weak_mean_curvature_error(V, F, surface, *, degree: int = 4, dirichlet=None) -> dict:
+    r"""Discrete :math:`H^{-1}` error of the weak mean curvature functional (Thm. 3.16).
+
+    Lecture 004's convention :math:`\vec H = (\kappa_1 + \kappa_2)\,n = -\Delta_S\mathrm{id}`.
+    For every hat function :math:`\varphi_i` of the mesh (Thm. 3.15)
+
+    .. math::
+
+       \langle\vec H_h|\varphi_i\rangle = -\tfrac12\sum_j(\cot\alpha_{ij} + \cot\beta_{ij})
+       (x_j - x_i) = -(L_w x)_i,
+
+    with :math:`L_w` the cotan matrix of :func:`ddg.cotan_laplacian` (entries
+    :math:`\tfrac12(\cot\alpha + \cot\beta)`; the book's :math:`H = (\kappa_1+\kappa_2)/2` gives
+    :math:`-\tfrac12 L_w x`), and
+
+    .. math::
+
+       \langle\vec H|\varphi_i\rangle = \int_S (\kappa_1 + \kappa_2)\,n\;\varphi_i\circ\Phi\,da_S
+       = \int_{M_h} (\kappa_1 + \kappa_2)(\Psi x)\, n(\Psi x)\,\varphi_i(x)\,
+         \frac{da_h}{\sqrt{\det A(\Psi x)}},
+
+    pulled back to the mesh by the closest-point map :math:`\Psi`, with the area element
+    :math:`da_S = da_h/\sqrt{\det A}` of the metric distortion tensor,
+    :math:`\det A = \prod_i(1 + \phi\kappa_i)^2/\langle n, N\rangle^2` (Thm. 3.9). The integral is
+    computed triangle by triangle with :func:`triangle_quadrature` of the given ``degree``
+    (default 4, six nodes per triangle; the integrand is smooth on each triangle, so the
+    quadrature error is :math:`O(h^{\mathrm{degree}+1})` per unit area).
+
+    With :math:`f_i = \langle\vec H - \vec H_h|\varphi_i\rangle\in\mathbb R^3` the returned norm
+    is the dual norm on the finite element space :math:`V_h` (hat functions of the free
+    vertices), with the :math:`H^1` norm :math:`\lVert u\rVert_{H^1}^2 = u^\top(K + M)u`:
+
+    .. math::
+
+       \lVert\vec H - \vec H_h\rVert_{-1,h}
+       = \sup_{u\in V_h^3}\frac{\langle\vec H - \vec H_h|u\rangle}{\lVert u\rVert_{H^1}}
+       = \Bigl(\sum_{c=1}^3 f_c^\top (K + M)^{-1} f_c\Bigr)^{1/2},
+
+    :math:`K = -L_w` the P1 stiffness and :math:`M` the full (consistent) mass matrix, both on
+    the mesh (whose metric is uniformly equivalent to that of :math:`S` for a normal graph).
+
+    Parameters
+    ----------
+    V, F : the mesh, a normal graph over ``surface``
+    surface : an analytic surface with ``closest_point``, ``normal``, ``shape_operator`` and
+        ``principal_curvatures`` (:class:`ddg.ExactSphere`, :class:`ddg.ExactTorus`, ...)
+    degree : {1, 2, 4}
+        Quadrature degree.
+    dirichlet : (n,) bool array, optional
+        Vertices whose hat functions are left out (default: the boundary vertices, so that
+        :math:`V_h \subset H^1_0`; none on a closed mesh).
+
+    Returns
+    -------
+    dict with ``"norm"`` (float, length), ``"f"`` (n, 3) the residual functional (zero rows at
+    the ``dirichlet`` vertices), ``"H"`` (n, 3) :math:`\langle\vec H|\varphi_i\rangle`, ``"Hh"``
+    (n, 3) :math:`\langle\vec H_h|\varphi_i\rangle`, ``"free"`` (n,) bool.
+
+    Raises
+    ------
+    ValueError
+        If the mesh is not a normal graph at a quadrature node (:math:`\langle n, N\rangle \le 0`
+        or :math:`1 + \phi\kappa_i \le 0`), or on an unknown ``degree``.
+
+    Examples
+    --------
+    >>> import ddg
+    >>> V, F = ddg.icosphere(3)
+    >>> e = weak_mean_curvature_error(V, F, ddg.ExactSphere())
+    >>> 0 < e["norm"] < 0.02
+    True
+    """
+    V, F, topo = as_mesh(V, F, need_topology=True)
+    lam, w = triangle_quadrature(degree)
+    X = V[F]
+    area = 0.5 * np.linalg.norm(np.cross(X[:, 1] - X[:, 0], X[:, 2] - X[:, 0]), axis=1)
+    H = np.zeros((len(V), 3))
+    for q in range(len(w)):
+        x = np.einsum("c,fcd->fd", lam[q], X)
+        split = geometric_splitting(V, F, surface, points=x)
+        p = surface.closest_point(x)
+        k1, k2 = surface.principal_curvatures(p)
+        cos, phi = split["cos"], split["phi"]
+        j1, j2 = 1 + phi * k1, 1 + phi * k2
+        if (cos <= 0).any() or (j1 <= 0).any() or (j2 <= 0).any():
+            raise ValueError("the mesh is not a normal graph over the surface at some "
+                             "quadrature node (<n, N> <= 0 or 1 + phi kappa <= 0)")
+        jac = np.abs(cos) / (j1 * j2)  # da_S / da_h = 1 / sqrt(det A)
+        val = ((k1 + k2) * jac * w[q] * area)[:, None] * surface.normal(p)
+        for c in range(3):
+            np.add.at(H, F[:, c], lam[q, c] * val)
+    L = cotan_laplacian(V, F)
+    Hh = -(L @ V)
+    if dirichlet is None:
+        free = ~topo.is_boundary_vertex
+    else:
+        dirichlet = np.asarray(dirichlet, dtype=bool)
+        if dirichlet.shape != (len(V),):
+            raise ValueError(f"dirichlet must have shape {(len(V),)}, got {dirichlet.shape}")
+        free = ~dirichlet
+    f = np.where(free[:, None], H - Hh, 0.0)
+    K = (-L + mass_matrix(V, F, "full")).tocsc()
+    idx = np.flatnonzero(free)
+    Kff = K[idx][:, idx]
+    sol = spla.splu(Kff.tocsc()).solve(f[idx])
+    norm = float(np.sqrt(max(np.einsum("ic,ic->", f[idx], sol), 0.0)))
+    return dict(norm=norm, f=f, H=H, Hh=Hh, free=free)
+
+
+def edge_ball_lengths(V, edges, center, radius: float) -> np.ndarray:
+    r"""Length :math:`\lVert E\cap B\rVert` of every segment inside the closed ball
+    :math:`B = \{x : \lVert x - c\rVert \le \rho\}`.
+
+    Parameters
+    ----------
+    V : (n, 3) array_like
+    edges : (e, 2) int array_like
+    center : (3,) array_like
+    radius : float, > 0
+
+    Returns
+    -------
+    (e,) float array
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> V = np.array([[-2.0, 0, 0], [2, 0, 0], [0, 0.6, 0], [0, 0.6, 1]])
+    >>> edge_ball_lengths(V, [[0, 1], [2, 3]], [0, 0, 0], 1.0).round(6).tolist()
+    [2.0, 0.8]
+    """
+    if not radius > 0:
+        raise ValueError(f"radius must be positive, got {radius!r}")
+    V = np.asarray(V, dtype=float)
+    E = np.asarray(edges, dtype=np.int64)
+    c = np.asarray(center, dtype=float)
+    a, d = V[E[:, 0]] - c, V[E[:, 1]] - V[E[:, 0]]
+    A = np.einsum("ei,ei->e", d, d)
+    B = 2 * np.einsum("ei,ei->e", a, d)
+    C = np.einsum("ei,ei->e", a, a) - radius**2
+    disc = B * B - 4 * A * C
+    out = np.zeros(len(E))
+    ok = (disc > 0) & (A > 0)
+    sq = np.sqrt(np.where(ok, disc, 0.0))
+    t0 = np.clip((-B - sq) / (2 * np.where(ok, A, 1.0)), 0, 1)
+    t1 = np.clip((-B + sq) / (2 * np.where(ok, A, 1.0)), 0, 1)
+    out[ok] = ((t1 - t0) * np.sqrt(A))[ok]
+    return out

@@ -33,17 +33,20 @@ import numpy as np
 
 from . import _kernels
 from .errors import MeshError
-from .mesh import Topology, _listing, _unscale, as_mesh, as_scaled_mesh
+from .mesh import _listing, _unscale, as_mesh, as_scaled_mesh, as_vertices
 
 __all__ = [
+    "closest_points_on_mesh",
     "corner_angles",
     "corner_cotangents",
     "dihedral_angles",
     "edge_lengths",
+    "enclosed_volume",
     "face_areas",
     "face_edge_lengths",
     "face_edge_vectors",
     "face_normals",
+    "point_triangle_closest",
     "surface_area",
     "vertex_areas",
     "vertex_normals",
@@ -523,3 +526,184 @@ def vertex_areas(V, F, kind: str = "mixed") -> np.ndarray:
             qa = 0.125 * dbl[obtuse_face, None]  # A_T / 4
             vor[obtuse_face] = np.where(obtuse_corner[obtuse_face], 2.0 * qa, qa)
     return _unscale(_scatter_corners(F, vor, n), 2, e, what)
+
+
+# --------------------------------------------------------------------------------------
+# Steiner's formula for convex polytopes and two numerical checks of it
+# --------------------------------------------------------------------------------------
+
+def enclosed_volume(V, F) -> float:
+    r"""Signed volume enclosed by a closed oriented mesh (divergence theorem).
+
+    :math:`\mathrm{vol} = \frac16\sum_f \det(x_i, x_j, x_k)`; positive for outward normals.
+
+    Raises
+    ------
+    MeshError
+        If the mesh has boundary edges (the volume is not defined).
+    """
+    V, F, topo = as_mesh(V, F, need_topology=True)
+    if topo.is_boundary_edge.any():
+        raise MeshError(f"the enclosed volume needs a closed mesh; boundary edges "
+                        f"{_listing(topo.edges[topo.is_boundary_edge])}")
+    X = V[F]
+    return float(np.einsum("fi,fi->f", X[:, 0], np.cross(X[:, 1], X[:, 2])).sum() / 6.0)
+
+
+# --------------------------------------------------------------------------------------
+# closest points on a mesh (exact point-triangle distances, a bounding-volume tree)
+# --------------------------------------------------------------------------------------
+
+
+# --------------------------------------------------------------------------------------
+# point-triangle distances
+# --------------------------------------------------------------------------------------
+
+def point_triangle_closest(P, A, B, C) -> np.ndarray:
+    r"""Closest point of triangle ``(A[k], B[k], C[k])`` to ``P[k]``, for every ``k``.
+
+    Ericson's region test (Real-Time Collision Detection, §5.1.5): the closest point lies in
+    one of seven Voronoi regions of the triangle (three vertices, three edges, the face).
+    A triangle of zero area (a repeated corner, collinear corners) is a segment or a
+    point; its closest point is taken on the nearest of its three edges, and so is that of
+    a sliver with :math:`\sin\theta \le 64\varepsilon` at corner ``A`` (where the
+    region test cancels; the triangle is within rounding of its edges).
+
+    This plain NumPy version is the reference of the compiled kernel behind
+    :func:`closest_points_on_mesh` (``ddg._bvh.closest_on_triangle``, same formula, one
+    point at a time); the tests compare the two.
+
+    Parameters
+    ----------
+    P, A, B, C : (k, 3) array_like
+
+    Returns
+    -------
+    Q : (k, 3) float array, the closest points (exact up to rounding).
+    """
+    P, A, B, C = (np.asarray(x, dtype=float) for x in (P, A, B, C))
+    ab, ac, ap = B - A, C - A, P - A
+    dot = lambda x, y: np.einsum("ki,ki->k", x, y)  # noqa: E731
+    d1, d2 = dot(ab, ap), dot(ac, ap)
+    bp = P - B
+    d3, d4 = dot(ab, bp), dot(ac, bp)
+    cp = P - C
+    d5, d6 = dot(ab, cp), dot(ac, cp)
+    vc = d1 * d4 - d3 * d2
+    vb = d5 * d2 - d1 * d6
+    va = d3 * d6 - d5 * d4
+    with np.errstate(divide="ignore", invalid="ignore"):
+        v_ab = d1 / (d1 - d3)
+        w_ac = d2 / (d2 - d6)
+        w_bc = (d4 - d3) / ((d4 - d3) + (d5 - d6))
+        denom = va + vb + vc
+        Q = A + ab * (vb / denom)[:, None] + ac * (vc / denom)[:, None]  # inside the face
+    regions = [
+        (d1 <= 0) & (d2 <= 0), (d3 >= 0) & (d4 <= d3), (vc <= 0) & (d1 >= 0) & (d3 <= 0),
+        (d6 >= 0) & (d5 <= d6), (vb <= 0) & (d2 >= 0) & (d6 <= 0),
+        (va <= 0) & ((d4 - d3) >= 0) & ((d5 - d6) >= 0),
+    ]
+    points = [A, B, A + ab * v_ab[:, None], C, A + ac * w_ac[:, None], B + (C - B) * w_bc[:, None]]
+    from ._bvh import SLIVER
+
+    degenerate = (np.cross(ab, ac) ** 2).sum(axis=1) <= SLIVER * dot(ab, ab) * dot(ac, ac)
+    done = degenerate.copy()
+    for mask, pts in zip(regions, points):
+        take = mask & ~done
+        Q[take] = pts[take]
+        done |= take
+    edges = degenerate | (~done & ~(denom > 0))  # zero area, or rounding on a sliver
+    if edges.any():
+        Q[edges] = _nearest_edge_point(P[edges], A[edges], B[edges], C[edges])
+    return Q
+
+
+def _segment_closest(P, A, B):
+    """Closest point of the segments ``[A[k], B[k]]`` (possibly points) to ``P[k]``."""
+    u = B - A
+    uu = np.einsum("ki,ki->k", u, u)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.where(uu > 0, np.einsum("ki,ki->k", P - A, u) / uu, 0.0)
+    return A + np.clip(t, 0.0, 1.0)[:, None] * u
+
+
+def _nearest_edge_point(P, A, B, C):
+    """Closest point to ``P[k]`` on the three edges of triangle ``k`` (first edge on ties)."""
+    Q = np.stack([_segment_closest(P, A, B), _segment_closest(P, B, C), _segment_closest(P, C, A)])
+    d = ((Q - P) ** 2).sum(axis=2)
+    return Q[d.argmin(axis=0), np.arange(len(P))]
+
+
+def _pow2_exponent(*arrays) -> int:
+    """Exponent ``e`` with ``max |x| * 2**-e`` in ``[0.5, 1)`` over all the arrays (0 when
+    all are zero). Scaling by a power of two is exact, so distances computed on the scaled
+    coordinates and scaled back are the distances of the originals, without the overflow
+    (beyond about 1e154) or underflow (below about 1e-154) of squared lengths."""
+    m = max(float(np.abs(a).max()) if a.size else 0.0 for a in arrays)
+    return int(np.frexp(m)[1]) if m > 0 else 0
+
+
+class _FaceTree:
+    """Bounding-volume hierarchy over the faces of ``(V, F)`` (validated, already scaled)."""
+
+    def __init__(self, V, F):
+        from . import _bvh
+
+        X = V[F]
+        self.V, self.F = V, F
+        self.nodes = _bvh.build(np.ascontiguousarray(X.min(axis=1)), np.ascontiguousarray(X.max(axis=1)))
+
+    def closest(self, P):
+        """Closest points, faces and distances of ``P`` (k, 3) on the surface."""
+        from . import _bvh
+
+        P = np.ascontiguousarray(P, dtype=np.float64)
+        Q = np.empty_like(P)
+        face = np.empty(len(P), dtype=np.int64)
+        d2 = np.empty(len(P))
+        _run_blocks(lambda lo, hi: _bvh.closest_points(P, self.V, self.F, *self.nodes, lo, hi, Q, face, d2),
+                    len(P))
+        return Q, face, np.sqrt(d2)
+
+    def upper_bounds(self, T, hint):
+        """For triangles ``T`` (k, 3, 3): an upper bound of the distance from every point of
+        ``T[k]`` to the surface (see ``ddg._bvh.triangle_upper_bounds``); ``hint`` (k, 3)
+        are faces to try first (the nearest faces of the corners)."""
+        from . import _bvh
+
+        T = np.ascontiguousarray(T, dtype=np.float64)
+        hint = np.ascontiguousarray(hint, dtype=np.int64)
+        out = np.empty(len(T))
+        _run_blocks(lambda lo, hi: _bvh.triangle_upper_bounds(T, hint, self.V, self.F, *self.nodes,
+                                                              lo, hi, out), len(T))
+        return np.sqrt(out)
+
+
+def closest_points_on_mesh(P, V, F):
+    r"""Exact closest points of the surface ``(V, F)`` to the points ``P``.
+
+    A bounding-volume hierarchy over the faces (``ddg._bvh``: boxes split at the median,
+    nearest child first, a subtree skipped once its box is farther than the best face
+    found) finds the nearest face of every point by branch and bound; the point–face
+    distance is that of :func:`point_triangle_closest`. Time :math:`O((m + k)\log m)` on
+    typical meshes, memory :math:`O(m + k)` for ``m`` faces and ``k`` points. Coordinates
+    are scaled by a power of two (exact) before squaring, so any finite scale works.
+
+    Parameters
+    ----------
+    P : (k, 3) array_like
+    V : (n, 3) array_like
+    F : (m, 3) int array_like or :class:`ddg.Topology`
+        Faces may be degenerate (zero area, repeated indices): they count as segments.
+
+    Returns
+    -------
+    Q : (k, 3) float array, closest points
+    face : (k,) int array, the face each one lies on (the first one on exact ties)
+    dist : (k,) float array
+    """
+    V, F, _ = as_mesh(V, F)
+    P = as_vertices(P)
+    e = _pow2_exponent(V, P)
+    Q, face, dist = _FaceTree(np.ldexp(V, -e), F).closest(np.ldexp(P, -e))
+    return np.ldexp(Q, e), face, np.ldexp(dist, e)

@@ -22,8 +22,13 @@ import numpy as np
 from .errors import MeshError
 from .mesh import as_faces, as_vertices
 
-__all__ = ["LoadReport", "load_mesh", "merge_duplicate_vertices", "remove_unreferenced_vertices",
-           "save_mesh"]
+__all__ = [
+    "load_mesh",
+    "LoadReport",
+    "merge_duplicate_vertices",
+    "remove_unreferenced_vertices",
+    "save_mesh",
+]
 
 _FORMATS = ("obj", "ply", "off", "stl")
 

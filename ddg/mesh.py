@@ -64,14 +64,15 @@ from . import _kernels
 from .errors import MeshError
 
 __all__ = [
-    "MeshReport",
-    "Topology",
     "as_faces",
     "as_mesh",
     "as_scaled_mesh",
     "as_vertices",
     "check_connectivity",
+    "flip_edges",
     "inspect_mesh",
+    "MeshReport",
+    "Topology",
     "validate_mesh",
 ]
 
@@ -1053,3 +1054,68 @@ def as_scaled_mesh(V, F, need_topology: bool = False, connectivity: bool = False
         return V, topo.F, topo, e
     F = check_connectivity(F, V.shape[0]) if connectivity else as_faces(F, V.shape[0])
     return V, F, None, e
+
+
+def flip_edges(F, edges, n_vertices: int | None = None, strict: bool = True) -> np.ndarray:
+    r"""Flip interior edges: the two triangles :math:`(i, j, k)` and :math:`(j, i, l)` on the edge
+    :math:`ij` become :math:`(i, l, k)` and :math:`(l, j, k)` (orientation kept).
+
+    Parameters
+    ----------
+    F : (m, 3) int array_like
+    edges : (e, 2) int array_like
+        Vertex pairs of interior edges; no two of them may lie on a common triangle (an
+        independent set), so they can be flipped at once.
+    n_vertices : int, optional
+    strict : bool
+        True (default): raise on an edge that cannot be flipped. False: skip it.
+
+    Returns
+    -------
+    F_new : (m, 3) int array, the same points triangulated differently.
+
+    Raises
+    ------
+    ValueError
+        If an edge is not an interior edge, two edges share a triangle, or the flipped edge
+        ``kl`` already exists.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> F = np.array([[0, 1, 2], [1, 0, 3]])
+    >>> flip_edges(F, [[0, 1]]).tolist()
+    [[0, 3, 2], [3, 1, 2]]
+    """
+    F = np.array(F, dtype=np.int64)
+    topo = Topology(F.copy(), n_vertices)
+    E = np.sort(np.atleast_2d(np.asarray(edges, dtype=np.int64)), axis=1)
+    index = {tuple(e): k for k, e in enumerate(np.sort(topo.edges, axis=1))}
+    existing = set(index)
+    used = np.zeros(len(F), dtype=bool)
+    for a, b in E:
+        k = index.get((a, b))
+        if k is None:
+            raise ValueError(f"({a}, {b}) is not an edge of the mesh")
+        f0, f1 = topo.edge_faces[k]
+        if f0 < 0 or f1 < 0:
+            if not strict:
+                continue
+            raise ValueError(f"edge ({a}, {b}) is a boundary edge and cannot be flipped")
+        if used[f0] or used[f1]:
+            if not strict:
+                continue
+            raise ValueError(f"edge ({a}, {b}) shares a triangle with another edge to flip")
+        # orient: f0 = (i, j, k) cyclically, i -> j the edge's direction in f0
+        t = list(F[f0])
+        s = t.index(a)
+        i, j, kk = (a, b, t[(s + 2) % 3]) if t[(s + 1) % 3] == b else (b, a, t[(s + 1) % 3])
+        l = int(np.setdiff1d(F[f1], [i, j])[0])
+        if tuple(sorted((kk, l))) in existing:
+            if not strict:
+                continue
+            raise ValueError(f"flipping ({a}, {b}) would duplicate the edge ({kk}, {l})")
+        existing.add(tuple(sorted((kk, l))))
+        used[[f0, f1]] = True
+        F[f0], F[f1] = [i, l, kk], [l, j, kk]
+    return F

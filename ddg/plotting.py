@@ -37,11 +37,11 @@ import uuid
 import numpy as np
 
 __all__ = [
-    "MAX_INTERACTIVE_FACES",
-    "PLOTLY_BUNDLE",
-    "InteractiveView",
     "interactive_mesh",
+    "InteractiveView",
+    "MAX_INTERACTIVE_FACES",
     "plot_triangles_2d",
+    "PLOTLY_BUNDLE",
     "render_png",
     "show_mesh",
 ]

@@ -1,25 +1,19 @@
-"""Generated meshes and the smooth surfaces they sample (used in every chapter).
+"""Generated triangle meshes (used in every chapter).
 
 Every constructor returns ``(V, F)``: float64 positions ``(n, 3)`` and int64
-counter-clockwise triangles ``(m, 3)`` whose normals (right-hand rule) point outward.
-The analytic surfaces :class:`Sphere`, :class:`Torus` and :class:`Cylinder` give the
-exact normals and curvatures at points of (or projected onto) the surface; curvatures
-follow the book's convention: principal curvatures are positive where the surface bends
-away from its (outward) normal, so the unit sphere has :math:`\\kappa_1 = \\kappa_2 = 1`,
-:math:`H = (\\kappa_1 + \\kappa_2)/2 = 1` and :math:`K = 1`.
+counter-clockwise triangles ``(m, 3)`` whose normals (right-hand rule) point outward:
+the Platonic solids, spheres (icosphere, latitude-longitude), tori, cylinders, planar
+grids, the Schwarz lantern and the criss-cross cylinder of the convergence chapter,
+surfaces of higher genus, and the convex hull of a point set. The smooth surfaces these
+meshes sample, with their exact normals and curvatures, are in :mod:`ddg.surfaces`.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
 __all__ = [
-    "Cylinder",
-    "Ellipsoid",
-    "Sphere",
-    "Torus",
+    "convex_hull_mesh",
     "criss_cross_cylinder",
     "cylinder",
     "genus_surface",
@@ -520,257 +514,34 @@ def _voxel_boundary(filled: np.ndarray):
     return uniq.astype(float), F
 
 
-# --------------------------------------------------------------------------------------
-# Analytic surfaces: exact normals and curvatures
-# --------------------------------------------------------------------------------------
+def convex_hull_mesh(points):
+    r"""The convex hull of points as a mesh with outward (counter-clockwise) faces.
 
-def _points(P) -> np.ndarray:
-    P = np.asarray(P, dtype=float)
-    if P.ndim != 2 or P.shape[1] != 3:
-        raise ValueError(f"points must have shape (k, 3), got {P.shape}")
-    return P
+    Wraps :class:`scipy.spatial.ConvexHull` (qhull), whose triangles come in no consistent
+    order: each is flipped so that its right-hand normal agrees with qhull's outward facet
+    normal, and the points that are not hull vertices are dropped.
 
+    Parameters
+    ----------
+    points : (k, 3) array_like, in general position (k >= 4)
 
-@dataclass(frozen=True)
-class Sphere:
-    """Sphere of the given radius about the origin, outward normal.
-
-    Exact fields: ``n(x) = x / |x|``, ``kappa_1 = kappa_2 = 1/r``, ``H = 1/r``,
-    ``K = 1/r**2``. Points need not lie on the sphere: they are projected radially.
+    Returns
+    -------
+    V : (n, 3) float array, the hull vertices
+    F : (m, 3) int array, outward normals, a closed genus-0 mesh
     """
+    from scipy.spatial import ConvexHull
 
-    radius: float = 1.0
-
-    def project(self, P):
-        """Closest points on the sphere, shape ``(k, 3)``."""
-        P = _points(P)
-        return self.radius * P / np.linalg.norm(P, axis=1, keepdims=True)
-
-    def normal(self, P):
-        """Unit outward normal at the projection of each point, ``(k, 3)``."""
-        P = _points(P)
-        return P / np.linalg.norm(P, axis=1, keepdims=True)
-
-    def closest_point(self, P):
-        """Closest points on the sphere (the radial projection), ``(k, 3)``."""
-        return self.project(P)
-
-    def shape_operator(self, P):
-        r"""The shape operator :math:`dn` at the closest points as ``(k, 3, 3)`` tangent maps:
-        :math:`(I - nn^\top)/r`."""
-        n = self.normal(P)
-        return (np.eye(3) - n[:, :, None] * n[:, None, :]) / self.radius
-
-    def principal_curvatures(self, P):
-        """``(kappa_min, kappa_max)``, each ``(k,)``."""
-        k = np.full(len(_points(P)), 1.0 / self.radius)
-        return k, k.copy()
-
-    def mean_curvature(self, P):
-        """``H = (kappa_1 + kappa_2) / 2 = 1/r``."""
-        return np.full(len(_points(P)), 1.0 / self.radius)
-
-    def gaussian_curvature(self, P):
-        """``K = kappa_1 kappa_2 = 1/r**2``."""
-        return np.full(len(_points(P)), 1.0 / self.radius**2)
-
-    @property
-    def area(self) -> float:
-        return 4 * np.pi * self.radius**2
-
-
-@dataclass(frozen=True)
-class Ellipsoid:
-    r"""Ellipsoid :math:`x^2/a^2 + y^2/b^2 + z^2/c^2 = 1`, outward normal, exact fields from
-    the position (valid at every point, the poles included).
-
-    With :math:`q = x^2/a^4 + y^2/b^4 + z^2/c^4`:
-    :math:`n = (x/a^2, y/b^2, z/c^2)/\sqrt q`,
-    :math:`K = 1/(a^2b^2c^2q^2)`,
-    :math:`H = (a^2 + b^2 + c^2 - |x|^2)/(2a^2b^2c^2q^{3/2})` (positive: convex, outward normal).
-    An icosphere scaled by ``(a, b, c)`` samples it exactly.
-    """
-
-    a: float = 1.0
-    b: float = 0.8
-    c: float = 0.6
-
-    def _q(self, P):
-        P = _points(P)
-        return P, (P[:, 0] / self.a**2) ** 2 + (P[:, 1] / self.b**2) ** 2 + (P[:, 2] / self.c**2) ** 2
-
-    def project(self, P):
-        """Radial projection (along the ray from the centre) onto the ellipsoid, ``(k, 3)``."""
-        P = _points(P)
-        s = np.sqrt((P[:, 0] / self.a) ** 2 + (P[:, 1] / self.b) ** 2 + (P[:, 2] / self.c) ** 2)
-        return P / s[:, None]
-
-    def implicit(self, P):
-        P = _points(P)
-        return (P[:, 0] / self.a) ** 2 + (P[:, 1] / self.b) ** 2 + (P[:, 2] / self.c) ** 2 - 1
-
-    def closest_point(self, P, iterations: int = 60):
-        r"""Closest points on the ellipsoid (not the radial projection), ``(k, 3)``.
-
-        The closest point is :math:`x_i = p_i a_i^2/(a_i^2 + t)` for the root :math:`t` of
-        :math:`\sum_i p_i^2 a_i^2/(a_i^2 + t)^2 = 1` with :math:`t > -\min a_i^2`, found by
-        safeguarded Newton iterations (points near the surface, within its reach).
-        """
-        P = _points(P)
-        a2 = np.array([self.a, self.b, self.c]) ** 2
-        t = np.zeros(len(P))
-        lo = -a2.min() * (1 - 1e-12)
-        for _ in range(iterations):
-            d = a2 + t[:, None]
-            f = np.sum(P**2 * a2 / d**2, axis=1) - 1
-            df = -2 * np.sum(P**2 * a2 / d**3, axis=1)
-            step = f / df
-            t = np.maximum(t - step, 0.5 * (t + lo))
-            if np.abs(step).max() < 1e-15 * (1 + np.abs(t).max()):
-                break
-        return P * a2 / (a2 + t[:, None])
-
-    def normal(self, P):
-        P, q = self._q(P)
-        g = P / np.array([self.a**2, self.b**2, self.c**2])
-        return g / np.sqrt(q)[:, None]
-
-    def gaussian_curvature(self, P):
-        _, q = self._q(P)
-        return 1.0 / ((self.a * self.b * self.c) ** 2 * q**2)
-
-    def shape_operator(self, P):
-        r""":math:`dn = (I - nn^\top) D / \lVert Dx\rVert` on the tangent plane,
-        :math:`D = \operatorname{diag}(a^{-2}, b^{-2}, c^{-2})`, at the points ``P`` (on the
-        ellipsoid), ``(k, 3, 3)``."""
-        P = _points(P)
-        D = np.diag(1.0 / np.array([self.a, self.b, self.c]) ** 2)
-        g = P @ D
-        ng = np.linalg.norm(g, axis=1)
-        n = g / ng[:, None]
-        Pi = np.eye(3) - n[:, :, None] * n[:, None, :]
-        return Pi @ D @ Pi / ng[:, None, None]
-
-    def mean_curvature(self, P):
-        P, q = self._q(P)
-        r2 = (P**2).sum(1)
-        return (self.a**2 + self.b**2 + self.c**2 - r2) / (2 * (self.a * self.b * self.c) ** 2 * q**1.5)
-
-    def principal_curvatures(self, P):
-        H, K = self.mean_curvature(P), self.gaussian_curvature(P)
-        r = np.sqrt(np.maximum(H * H - K, 0.0))  # H^2 >= K on a real surface
-        return H - r, H + r
-
-
-@dataclass(frozen=True)
-class Torus:
-    """Torus of major radius ``R`` and minor radius ``r`` about the z axis (lecture 004 §1.1).
-
-    Explicit: ``f(theta, phi) = ((R + r cos theta) cos phi, (R + r cos theta) sin phi, r sin theta)``;
-    implicit: ``F(x) = (|x|^2 + R^2 - r^2)^2 - 4 R^2 (x^2 + y^2) = 0``. Outward normal
-    ``n = (cos theta cos phi, cos theta sin phi, sin theta)``; principal curvatures
-    ``1/r`` (around the tube) and ``cos theta / (R + r cos theta)`` (around the axis);
-    ``K = cos theta / (r (R + r cos theta))``.
-    """
-
-    R: float = 1.0
-    r: float = 0.4
-
-    def angles(self, P):
-        """``(theta, phi)`` of the closest points, each ``(k,)``."""
-        P = _points(P)
-        phi = np.arctan2(P[:, 1], P[:, 0])
-        rho = np.hypot(P[:, 0], P[:, 1]) - self.R
-        theta = np.arctan2(P[:, 2], rho)
-        return theta, phi
-
-    def project(self, P):
-        theta, phi = self.angles(P)
-        return self.point(theta, phi)
-
-    def point(self, theta, phi):
-        theta, phi = np.asarray(theta, float), np.asarray(phi, float)
-        w = self.R + self.r * np.cos(theta)
-        return np.stack([w * np.cos(phi), w * np.sin(phi), self.r * np.sin(theta)], -1)
-
-    def implicit(self, P):
-        """The implicit function ``F`` of lecture 004 (zero on the torus), ``(k,)``."""
-        P = _points(P)
-        s = (P**2).sum(1)
-        return (s + self.R**2 - self.r**2) ** 2 - 4 * self.R**2 * (P[:, 0] ** 2 + P[:, 1] ** 2)
-
-    def normal(self, P):
-        theta, phi = self.angles(P)
-        return np.stack([np.cos(theta) * np.cos(phi), np.cos(theta) * np.sin(phi), np.sin(theta)], -1)
-
-    def closest_point(self, P):
-        """Closest points on the torus, ``(k, 3)`` (off the core circle and the axis)."""
-        return self.project(P)
-
-    def shape_operator(self, P):
-        r""":math:`dn` at the closest points, ``(k, 3, 3)``: :math:`1/r` around the tube,
-        :math:`\cos\theta/(R + r\cos\theta)` around the axis."""
-        theta, phi = self.angles(P)
-        t_tube = np.stack([-np.sin(theta) * np.cos(phi), -np.sin(theta) * np.sin(phi), np.cos(theta)], -1)
-        t_axis = np.stack([-np.sin(phi), np.cos(phi), np.zeros_like(phi)], -1)
-        k_axis = np.cos(theta) / (self.R + self.r * np.cos(theta))
-        return (t_tube[:, :, None] * t_tube[:, None, :] / self.r
-                + k_axis[:, None, None] * t_axis[:, :, None] * t_axis[:, None, :])
-
-    def principal_curvatures(self, P):
-        """``(kappa_min, kappa_max)``: ``cos theta / (R + r cos theta)`` and ``1/r``."""
-        theta, _ = self.angles(P)
-        k_axis = np.cos(theta) / (self.R + self.r * np.cos(theta))
-        k_tube = np.full_like(k_axis, 1.0 / self.r)
-        return np.minimum(k_axis, k_tube), np.maximum(k_axis, k_tube)
-
-    def mean_curvature(self, P):
-        k1, k2 = self.principal_curvatures(P)
-        return 0.5 * (k1 + k2)
-
-    def gaussian_curvature(self, P):
-        k1, k2 = self.principal_curvatures(P)
-        return k1 * k2
-
-    @property
-    def area(self) -> float:
-        return 4 * np.pi**2 * self.R * self.r
-
-
-@dataclass(frozen=True)
-class Cylinder:
-    """Infinite circular cylinder about the z axis: ``n = (x, y, 0)/|(x, y)|``,
-    ``kappa = (0, 1/r)``, ``H = 1/(2 r)``, ``K = 0``."""
-
-    radius: float = 1.0
-
-    def project(self, P):
-        P = _points(P)
-        rho = np.hypot(P[:, 0], P[:, 1])[:, None]
-        return np.column_stack([self.radius * P[:, :2] / rho, P[:, 2]])
-
-    def normal(self, P):
-        P = _points(P)
-        rho = np.hypot(P[:, 0], P[:, 1])[:, None]
-        return np.column_stack([P[:, :2] / rho, np.zeros(len(P))])
-
-    def closest_point(self, P):
-        """Closest points on the (infinite) cylinder, ``(k, 3)``."""
-        return self.project(P)
-
-    def shape_operator(self, P):
-        r""":math:`dn = t t^\top / r` with the horizontal tangent :math:`t`, ``(k, 3, 3)``."""
-        n = self.normal(P)
-        t = np.column_stack([-n[:, 1], n[:, 0], np.zeros(len(n))])
-        return t[:, :, None] * t[:, None, :] / self.radius
-
-    def principal_curvatures(self, P):
-        k = len(_points(P))
-        return np.zeros(k), np.full(k, 1.0 / self.radius)
-
-    def mean_curvature(self, P):
-        return np.full(len(_points(P)), 0.5 / self.radius)
-
-    def gaussian_curvature(self, P):
-        return np.zeros(len(_points(P)))
-
+    P = np.asarray(points, dtype=float)
+    if P.ndim != 2 or P.shape[1] != 3 or len(P) < 4 or not np.isfinite(P).all():
+        raise ValueError(f"points must be a finite (k, 3) array with k >= 4, got shape {P.shape}")
+    hull = ConvexHull(P)
+    S = hull.simplices.copy()
+    X = P[S]
+    n = np.cross(X[:, 1] - X[:, 0], X[:, 2] - X[:, 0])
+    flip = np.einsum("fi,fi->f", n, hull.equations[:, :3]) < 0
+    S[flip] = S[flip][:, [0, 2, 1]]
+    used = np.unique(S)
+    index = np.full(len(P), -1, dtype=np.int64)
+    index[used] = np.arange(len(used))
+    return P[used].copy(), index[S].astype(np.int64)

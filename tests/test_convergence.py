@@ -21,7 +21,7 @@ def test_point_triangle_closest_in_every_region():
     rng = np.random.default_rng(3)
     A, B, C = rng.normal(size=(3, 300, 3))
     P = 2 * rng.normal(size=(300, 3))
-    Q = cv.point_triangle_closest(P, A, B, C)
+    Q = ddg.point_triangle_closest(P, A, B, C)
     d = np.linalg.norm(Q - P, axis=1)
     brute = np.array([_brute_force_triangle_distance(P[k], A[k], B[k], C[k]) for k in range(300)])
     assert (d <= brute + 1e-12).all()  # never worse than any sampled point of the triangle
@@ -35,7 +35,7 @@ def test_point_triangle_closest_in_every_region():
     cases = {(-1, -1, 1): a, (2, -1, 0): b, (-1, 2, 0): c, (0.5, -1, 0): (0.5, 0, 0),
              (-1, 0.5, 3): (0, 0.5, 0), (1, 1, 0): (0.5, 0.5, 0), (0.2, 0.3, -4): (0.2, 0.3, 0)}
     P = np.array(list(cases), dtype=float)
-    Q = cv.point_triangle_closest(P, np.tile(a, (7, 1)), np.tile(b, (7, 1)), np.tile(c, (7, 1)))
+    Q = ddg.point_triangle_closest(P, np.tile(a, (7, 1)), np.tile(b, (7, 1)), np.tile(c, (7, 1)))
     assert np.allclose(Q, np.array([np.asarray(q, float) for q in cases.values()]))
 
 
@@ -43,10 +43,10 @@ def test_closest_points_on_mesh_are_exact():
     V, F = ddg.torus(1, 0.4, 16, 8, diagonal="random", seed=1)
     rng = np.random.default_rng(0)
     P = rng.uniform(-1.6, 1.6, (200, 3))
-    Q, face, dist = cv.closest_points_on_mesh(P, V, F)
+    Q, face, dist = ddg.closest_points_on_mesh(P, V, F)
     X = V[F]
     for k in range(0, 200, 7):
-        allq = cv.point_triangle_closest(np.repeat(P[k][None], len(F), 0), X[:, 0], X[:, 1], X[:, 2])
+        allq = ddg.point_triangle_closest(np.repeat(P[k][None], len(F), 0), X[:, 0], X[:, 1], X[:, 2])
         assert dist[k] == pytest.approx(np.linalg.norm(allq - P[k], axis=1).min(), abs=1e-14)
     assert np.allclose(np.linalg.norm(Q - P, axis=1), dist)
 
@@ -65,9 +65,9 @@ def test_hausdorff_of_point_sets_and_meshes():
     assert cv.hausdorff_distance((V2, F2), (V3, F3), per_edge=3) == pytest.approx(
         cv.hausdorff_distance((V3, F3), (V2, F2), per_edge=3))
     with pytest.raises(ValueError, match="surface_samples"):
-        cv.hausdorff_distance((V2, F2), ddg.Sphere())
+        cv.hausdorff_distance((V2, F2), ddg.ExactSphere())
     with pytest.raises(ValueError, match="analytic surface second"):
-        cv.hausdorff_distance(ddg.Sphere(), (V2, F2))
+        cv.hausdorff_distance(ddg.ExactSphere(), (V2, F2))
 
 
 @pytest.mark.parametrize("m, n", [(8, 8), (64, 8), (3, 16), (40, 6)])
@@ -76,7 +76,7 @@ def test_lantern_area_and_hausdorff_distance(m, n):
     assert ddg.surface_area(V, F) == pytest.approx(cv.lantern_area(m, n), rel=1e-12)
     th, z = np.meshgrid(np.linspace(0, 2 * np.pi, 8 * n, endpoint=False), np.linspace(0, 1, 2 * m + 1))
     S = np.c_[np.cos(th).ravel(), np.sin(th).ravel(), z.ravel()]
-    d = cv.hausdorff_distance((V, F), ddg.Cylinder(), per_edge=9, surface_samples=S)  # 10 segments: midpoints
+    d = cv.hausdorff_distance((V, F), ddg.ExactCylinder(), per_edge=9, surface_samples=S)  # 10 segments: midpoints
     assert d == pytest.approx(cv.lantern_hausdorff_distance(n), rel=1e-12)
 
 
@@ -93,8 +93,8 @@ def test_lantern_numbers_of_the_issue():
 
 def test_normal_deviation_follows_the_lantern_regimes():
     # r ~ k: normals converge; r = k^2: they do not
-    dev_lin = [cv.normal_deviation(*ddg.schwarz_lantern(k, k), ddg.Cylinder()).max() for k in (8, 16, 32)]
-    dev_sq = [cv.normal_deviation(*ddg.schwarz_lantern(k * k, k), ddg.Cylinder()).max() for k in (4, 8, 16)]
+    dev_lin = [cv.normal_deviation(*ddg.schwarz_lantern(k, k), ddg.ExactCylinder()).max() for k in (8, 16, 32)]
+    dev_sq = [cv.normal_deviation(*ddg.schwarz_lantern(k * k, k), ddg.ExactCylinder()).max() for k in (4, 8, 16)]
     assert dev_lin[0] > dev_lin[1] > dev_lin[2]
     assert np.log2(dev_lin[1] / dev_lin[2]) == pytest.approx(1, abs=0.1)
     assert min(dev_sq) > 0.5  # radians: bounded away from zero
@@ -121,9 +121,9 @@ def test_normal_deviation_keeps_its_digits_at_small_angles(theta):
 
 
 @pytest.mark.parametrize("surface, mesh", [
-    (ddg.Sphere(), lambda: ddg.icosphere(2)),
-    (ddg.Torus(1, 0.4), lambda: ddg.torus(1, 0.4, 24, 12, diagonal="random", seed=2)),
-    (ddg.Ellipsoid(1, 0.8, 0.6), lambda: (ddg.icosphere(3)[0] * [1, 0.8, 0.6], ddg.icosphere(3)[1])),
+    (ddg.ExactSphere(), lambda: ddg.icosphere(2)),
+    (ddg.ExactTorus(1, 0.4), lambda: ddg.torus(1, 0.4, 24, 12, diagonal="random", seed=2)),
+    (ddg.ExactEllipsoid(1, 0.8, 0.6), lambda: (ddg.icosphere(3)[0] * [1, 0.8, 0.6], ddg.icosphere(3)[1])),
 ])
 def test_geometric_splitting_triangle_by_triangle(surface, mesh):
     V, F = mesh()
@@ -139,17 +139,17 @@ def test_metric_distortion_tends_to_identity_with_normal_convergence():
     errs = []
     for s in (2, 3, 4):
         V, F = ddg.icosphere(s)
-        A = cv.metric_distortion(V, F, ddg.Sphere())
+        A = cv.metric_distortion(V, F, ddg.ExactSphere())
         errs.append(np.abs(A - np.eye(2)).max())
     assert errs[0] > errs[1] > errs[2]
     assert np.log2(errs[1] / errs[2]) == pytest.approx(2, abs=0.3)
     # the lantern with r = k^2 keeps a distorted metric
-    A = cv.metric_distortion(*ddg.schwarz_lantern(64, 8), ddg.Cylinder())
+    A = cv.metric_distortion(*ddg.schwarz_lantern(64, 8), ddg.ExactCylinder())
     assert np.abs(A - np.eye(2)).max() > 1
 
 
 def test_ellipsoid_closest_point():
-    E = ddg.Ellipsoid(1, 0.8, 0.6)
+    E = ddg.ExactEllipsoid(1, 0.8, 0.6)
     rng = np.random.default_rng(5)
     P0 = E.project(rng.normal(size=(100, 3)))
     n = E.normal(P0)
@@ -187,7 +187,7 @@ def test_weak_mean_curvature_error_falls_where_pointwise_does_not():
     errs = []
     for n in (4, 8, 16):
         V, F = ddg.criss_cross_cylinder(n)
-        errs.append(ddg.weak_mean_curvature_error(V, F, ddg.Cylinder())["norm"])
+        errs.append(ddg.weak_mean_curvature_error(V, F, ddg.ExactCylinder())["norm"])
     errs = np.array(errs)
     assert (np.diff(errs) < 0).all()
     assert np.log2(errs[1] / errs[2]) > 0.8

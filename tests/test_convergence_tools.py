@@ -1,4 +1,4 @@
-"""Tests of ddg.convergence_tools."""
+"""ddg.convergence: quadrature, the weak mean-curvature error, edge lengths in balls; ddg.flip_edges."""
 
 from __future__ import annotations
 
@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import ddg
-from ddg.convergence_tools import (edge_ball_lengths, flip_edges, triangle_quadrature,
-                                   weak_mean_curvature_error)
+from ddg.convergence import edge_ball_lengths, triangle_quadrature, weak_mean_curvature_error
+from ddg.mesh import flip_edges
 
 
 @pytest.mark.parametrize("degree", [1, 2, 4])
@@ -32,7 +32,7 @@ def test_weak_functional_of_the_sphere_and_its_convergence():
     errs = []
     for s in (1, 2, 3):
         V, F = ddg.icosphere(s)
-        e = weak_mean_curvature_error(V, F, ddg.Sphere())
+        e = weak_mean_curvature_error(V, F, ddg.ExactSphere())
         # <H|phi_i> sums to ∫_S 2 n da = 0; <H_h|phi_i> = -(L_w x)_i
         assert np.abs(e["H"].sum(axis=0)).max() < 1e-13
         assert np.allclose(e["Hh"], 2 * ddg.mean_curvature_normal(V, F, integrated=True), rtol=0, atol=2e-14)
@@ -47,26 +47,26 @@ def test_weak_functional_integrates_the_exact_curvature():
     errs = []
     for s in (3, 4):
         V, F = ddg.icosphere(s)
-        e = weak_mean_curvature_error(V, F, ddg.Sphere())
+        e = weak_mean_curvature_error(V, F, ddg.ExactSphere())
         errs.append(abs(np.einsum("vi,vi->", e["H"], V) - 8 * np.pi))
     assert errs[1] < 1e-3 * 8 * np.pi and 3.5 < errs[0] / errs[1] < 4.5
 
 
 def test_weak_functional_on_the_open_cylinder_uses_interior_vertices():
     V, F = ddg.criss_cross_cylinder(8)
-    e = weak_mean_curvature_error(V, F, ddg.Cylinder())
+    e = weak_mean_curvature_error(V, F, ddg.ExactCylinder())
     boundary = ddg.Topology(F).is_boundary_vertex
     assert (e["f"][boundary] == 0).all() and not e["free"][boundary].any()
-    e2 = weak_mean_curvature_error(V, F, ddg.Cylinder(), dirichlet=np.zeros(len(V), bool) | boundary)
+    e2 = weak_mean_curvature_error(V, F, ddg.ExactCylinder(), dirichlet=np.zeros(len(V), bool) | boundary)
     assert np.isclose(e["norm"], e2["norm"], rtol=5e-14, atol=0)
     with pytest.raises(ValueError, match="shape"):
-        weak_mean_curvature_error(V, F, ddg.Cylinder(), dirichlet=np.zeros(3, bool))
+        weak_mean_curvature_error(V, F, ddg.ExactCylinder(), dirichlet=np.zeros(3, bool))
 
 
 def test_weak_functional_rejects_a_mesh_that_is_not_a_normal_graph():
     V, F = ddg.icosphere(2)
     with pytest.raises(ValueError, match="normal graph"):
-        weak_mean_curvature_error(V, F[:, ::-1], ddg.Sphere())
+        weak_mean_curvature_error(V, F[:, ::-1], ddg.ExactSphere())
 
 
 def test_flip_edges_keeps_points_and_orientation():
@@ -77,7 +77,7 @@ def test_flip_edges_keeps_points_and_orientation():
     t2 = ddg.Topology(F2)
     assert t2.euler_characteristic == 2 and len(t2.edges) == len(topo.edges)
     # consistent orientation: the enclosed volume keeps its sign
-    from ddg.curvature_measures import enclosed_volume
+    from ddg import enclosed_volume
     assert enclosed_volume(V, F2) > 0
     assert not np.array_equal(np.sort(np.sort(F2, 1), 0), np.sort(np.sort(F, 1), 0))
 

@@ -37,23 +37,23 @@ def test_invariance_and_scaling():
     rng = np.random.default_rng(1)
     Q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
     Q *= np.sign(np.linalg.det(Q))
-    K, H = ddg.gaussian_curvature(V, F), ddg.mean_curvature(V, F)
+    K, H = ddg.gaussian_curvature(V, F), ddg.cotan_mean_curvature(V, F)
     for s in (0.5, 3.0):
         W = s * V @ Q.T + [1.0, -2.0, 0.5]
         assert np.allclose(ddg.gaussian_curvature(W, F), K / s**2)
-        assert np.allclose(ddg.mean_curvature(W, F), H / s)
+        assert np.allclose(ddg.cotan_mean_curvature(W, F), H / s)
         assert np.allclose(ddg.angle_defect(W, F), ddg.angle_defect(V, F))
 
 
 def test_sphere_conventions():
     V, F = ddg.icosphere(4, radius=2.0)
-    assert np.allclose(ddg.mean_curvature(V, F), 0.5, rtol=1e-3)  # H = 1/r > 0 outward
+    assert np.allclose(ddg.cotan_mean_curvature(V, F), 0.5, rtol=1e-3)  # H = 1/r > 0 outward
     Hn = ddg.mean_curvature_normal(V, F)
     assert np.allclose(Hn, V / 4, atol=3e-3)  # H n = n / r = x / r^2, up to an O(h) tangential part
     assert np.allclose(ddg.gaussian_curvature(V, F), 0.25, rtol=2e-3)
     # flipping the orientation flips the sign of H, not of K
     Fr = F[:, [0, 2, 1]]
-    assert np.allclose(ddg.mean_curvature(V, Fr), -ddg.mean_curvature(V, F))
+    assert np.allclose(ddg.cotan_mean_curvature(V, Fr), -ddg.cotan_mean_curvature(V, F))
     assert np.allclose(ddg.gaussian_curvature(V, Fr), ddg.gaussian_curvature(V, F))
     # integrated: -1/2 L_w x
     assert np.allclose(ddg.mean_curvature_normal(V, F, integrated=True),
@@ -67,7 +67,7 @@ def test_principal_curvatures_need_an_explicit_choice_where_h2_below_k():
     k1, k2 = ddg.principal_curvatures(V, F, clip=True)
     assert np.allclose(k1, k2) and np.allclose(k1, 1, rtol=1e-3)
     Vc, Fc = ddg.torus(1.0, 0.4, 64, 32)
-    t = ddg.Torus(1.0, 0.4)
+    t = ddg.ExactTorus(1.0, 0.4)
     kmin, kmax = ddg.principal_curvatures(Vc, Fc, clip=True)
     emin, emax = t.principal_curvatures(Vc)
     assert np.abs(kmax - emax).max() < 0.05 and np.abs(kmin - emin).max() < 0.05
@@ -153,7 +153,7 @@ def test_principal_curvatures_of_flat_meshes_by_default():
 
 def test_strict_check_sees_the_rounding():
     V, F = ddg.grid(12, 9)
-    H = ddg.mean_curvature(V, F)
+    H = ddg.cotan_mean_curvature(V, F)
     K = ddg.gaussian_curvature(V, F)
     inner = ~ddg.Topology(F).is_boundary_vertex
     assert ((H * H - K)[inner] < 0).any()  # rounding makes H^2 - K negative somewhere
@@ -176,7 +176,7 @@ def test_principal_curvatures_at_boundary_vertices():
     Vt, Ft = ddg.torus(1.0, 0.4, 32, 16)  # closed: nothing masked, boundary="raise" is fine
     k1, k2 = ddg.principal_curvatures(Vt, Ft, boundary="raise")
     assert not k1.mask.any()
-    e1, e2 = ddg.Torus(1.0, 0.4).principal_curvatures(Vt)
+    e1, e2 = ddg.ExactTorus(1.0, 0.4).principal_curvatures(Vt)
     assert np.abs(k1 - e1).max() < 0.1 and np.abs(k2 - e2).max() < 0.1
     # a curved open patch: the interior vertices are computed, the boundary ones masked
     Vc, Fc = ddg.grid(8, 8)

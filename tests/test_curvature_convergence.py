@@ -31,7 +31,7 @@ def errors(V, F, surface):
     e = exact_fields(surface, V)
     A = ddg.vertex_areas(V, F, "mixed")
     K = ddg.gaussian_curvature(V, F)
-    H = ddg.mean_curvature(V, F)
+    H = ddg.cotan_mean_curvature(V, F)
     k1, k2 = ddg.principal_curvatures(V, F, clip=True)
     phi = 1 + V[:, 0] * V[:, 2] + V[:, 1] ** 2
     Om = ddg.angle_defect(V, F)
@@ -52,7 +52,7 @@ def _sphere_jitter(s, amount, seed):
 
 
 def _torus_jitter(n, amount, seed, R=1.0, r=0.4):
-    T = ddg.Torus(R, r)
+    T = ddg.ExactTorus(R, r)
     V, F = ddg.torus(R, r, 2 * n, n, diagonal="random", seed=seed)
     rng = np.random.default_rng(seed)
     th, ph = T.angles(V)
@@ -61,8 +61,8 @@ def _torus_jitter(n, amount, seed, R=1.0, r=0.4):
     return T.point(th, ph), F
 
 
-ELLIPSOID = ddg.Ellipsoid(1.0, 0.8, 0.6)
-TORUS = ddg.Torus(1.0, 0.4)
+ELLIPSOID = ddg.ExactEllipsoid(1.0, 0.8, 0.6)
+TORUS = ddg.ExactTorus(1.0, 0.4)
 
 
 def families(levels):
@@ -70,8 +70,8 @@ def families(levels):
     s0, n0 = 2, 12
     ico = [ddg.icosphere(s) for s in range(s0, s0 + levels)]
     return {
-        "sphere, icosphere": (ddg.Sphere(), ico),
-        "sphere, icosphere jittered 0.2h": (ddg.Sphere(), [_sphere_jitter(s, 0.2, 1) for s in range(s0, s0 + levels)]),
+        "sphere, icosphere": (ddg.ExactSphere(), ico),
+        "sphere, icosphere jittered 0.2h": (ddg.ExactSphere(), [_sphere_jitter(s, 0.2, 1) for s in range(s0, s0 + levels)]),
         "ellipsoid (1, 0.8, 0.6), scaled icosphere": (ELLIPSOID, [(V * [1.0, 0.8, 0.6], F) for V, F in ico]),
         "ellipsoid, scaled jittered icosphere": (
             ELLIPSOID, [(ELLIPSOID.project(_sphere_jitter(s, 0.2, 2)[0] * [1.0, 0.8, 0.6]), ico[s - s0][1])

@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 
 import ddg
-from ddg import curvature_measures as cm
 from conftest import all_meshes, random_rotation
 
 CUBE_V = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], float)
@@ -29,7 +28,7 @@ def hinge(h):
 
 
 def random_hull(seed, n=40):
-    return cm.convex_hull_mesh(np.random.default_rng(seed).normal(size=(n, 3)))
+    return ddg.convex_hull_mesh(np.random.default_rng(seed).normal(size=(n, 3)))
 
 
 # --------------------------------------------------------------------------------------
@@ -43,21 +42,21 @@ def test_cube_by_hand(flip):
     l = ddg.edge_lengths(V, F)
     is_cube_edge = np.isclose(l, 1.0)
     # 12 cube edges of pi/2, 6 flat diagonals
-    H_E = cm.edge_mean_curvature(V, F)
+    H_E = ddg.steiner_edge_mean_curvature(V, F)
     assert np.allclose(H_E[is_cube_edge], np.pi / 4, rtol=5e-14, atol=0)
     assert np.allclose(H_E[~is_cube_edge], 0, rtol=0, atol=1e-15)
-    C = cm.edge_curvature_tensors(V, F)
+    C = ddg.edge_curvature_tensors(V, F)
     assert np.allclose(np.linalg.eigvalsh(C[is_cube_edge]), [0, 0, np.pi / 2], rtol=0, atol=5e-14)
     # every cube corner: C(v) = (pi/2)(I - n n^T) with n = (x - c)/|x - c|  (mixed area 3/4)
     assert np.allclose(ddg.vertex_areas(V, F), 0.75, rtol=5e-14, atol=0)
-    Cv = cm.vertex_curvature_tensors(V, F)
+    Cv = ddg.vertex_curvature_tensors(V, F)
     n = (V - 0.5) / np.linalg.norm(V - 0.5, axis=1, keepdims=True)
     want = np.pi / 2 * (np.eye(3) - n[:, :, None] * n[:, None, :])
     assert np.allclose(Cv, want, atol=0, rtol=5e-14)
-    kmin, kmax, dmin, dmax = cm.principal_curvatures_from_tensors(V, F)
+    kmin, kmax, dmin, dmax = ddg.principal_curvatures_from_tensors(V, F)
     assert np.allclose(kmin, np.pi / 2, rtol=5e-14, atol=0)
     assert np.allclose(kmax, np.pi / 2, rtol=5e-14, atol=0)
-    assert np.allclose(cm.vertex_mean_curvature(V, F), np.pi / 2, rtol=5e-14, atol=0)
+    assert np.allclose(ddg.steiner_vertex_mean_curvature(V, F), np.pi / 2, rtol=5e-14, atol=0)
     assert topo.n_edges == 18
 
 
@@ -66,15 +65,15 @@ def test_tetrahedron_by_hand():
     l = np.sqrt(8 / 3)
     phi = np.pi - np.arccos(1 / 3)                       # exterior angle 109.47°
     assert np.allclose(ddg.edge_lengths(V, F), l, rtol=5e-14, atol=0)
-    assert np.allclose(cm.edge_mean_curvature(V, F), 0.5 * phi * l, rtol=5e-14, atol=0)
+    assert np.allclose(ddg.steiner_edge_mean_curvature(V, F), 0.5 * phi * l, rtol=5e-14, atol=0)
     vol = 8 / (9 * np.sqrt(3))                           # regular tetrahedron, circumradius 1
     area = 4 * np.sqrt(3) / 4 * l**2
-    assert np.isclose(cm.enclosed_volume(V, F), vol, rtol=5e-14, atol=0)
+    assert np.isclose(ddg.enclosed_volume(V, F), vol, rtol=5e-14, atol=0)
     eps = 0.25
     want = vol + eps * area + eps**2 * 3 * phi * l + 4 / 3 * np.pi * eps**3
-    assert np.isclose(cm.offset_volume_convex_polytope(V, F, eps), want, rtol=1e-14, atol=0)
+    assert np.isclose(ddg.offset_volume_convex_polytope(V, F, eps), want, rtol=1e-14, atol=0)
     # the triangle operator of a face with three equal bending edges is umbilic
-    S = cm.triangle_shape_operators(V, F, frame="ambient")
+    S = ddg.triangle_shape_operators(V, F, frame="ambient")
     ev = np.linalg.eigvalsh(S)
     k = np.sin(phi / 2) * l * 3 / (2 * ddg.face_areas(V, F)[0])  # tr S / 2 per tangent direction
     assert np.allclose(ev[:, 0], 0, atol=5e-14, rtol=0) and np.allclose(ev[:, 1:], k, rtol=5e-14, atol=0)
@@ -84,7 +83,7 @@ def test_cylinder_principal_curvatures_and_directions():
     r = 2.0
     V, F = ddg.cylinder(64, 8, radius=r, height=2.0)
     inner = ~ddg.Topology(F).is_boundary_vertex
-    kmin, kmax, dmin, dmax = cm.principal_curvatures_from_tensors(V, F)
+    kmin, kmax, dmin, dmax = ddg.principal_curvatures_from_tensors(V, F)
     # the exact value on this mesh: two vertical edges with phi = 2 pi / n, cell area chord * h
     n, h = 64, 2.0 / 8
     exact = 2 * (2 * np.pi / n) * h / 2 / (2 * r * np.sin(np.pi / n) * h)
@@ -97,7 +96,7 @@ def test_cylinder_principal_curvatures_and_directions():
     assert np.allclose(np.abs(np.einsum("vi,vi->v", dmax, tangent))[inner], 1, atol=0, rtol=5e-14)
     assert np.allclose(np.einsum("vi,vi->v", dmin, dmax), 0, atol=1e-15, rtol=0)
     # the triangle-averaged operator is exact on this mesh: one bending edge per face
-    S = cm.triangle_shape_operators(V, F, frame="ambient")
+    S = ddg.triangle_shape_operators(V, F, frame="ambient")
     ev = np.linalg.eigvalsh(S)
     tri_k = 2 * np.sin(np.pi / n) / (2 * r * np.sin(np.pi / n))  # = 1/r
     assert np.allclose(ev[:, 2], tri_k, rtol=5e-12, atol=0) and np.allclose(ev[:, :2], 0, atol=5e-14, rtol=0)
@@ -107,11 +106,11 @@ def test_cohen_steiner_orientation():
     """The two orientations of the edge tensor add up to beta (I - n_e n_e^T)."""
     V, F = ddg.torus(1, 0.4, 16, 8, diagonal="random", seed=0)
     topo = ddg.Topology(F)
-    C = cm.edge_curvature_tensors(V, F)
+    C = ddg.edge_curvature_tensors(V, F)
     beta = ddg.dihedral_angles(V, F, signed=True)
     d = V[topo.edges[:, 1]] - V[topo.edges[:, 0]]
     e = d / np.linalg.norm(d, axis=1, keepdims=True)
-    N = cm.edge_normals(V, F)
+    N = ddg.edge_normals(V, F)
     csm = beta[:, None, None] * e[:, :, None] * e[:, None, :]
     assert np.allclose(C + csm, beta[:, None, None] * (np.eye(3) - N[:, :, None] * N[:, None, :]),
                        rtol=0, atol=5e-14)
@@ -138,36 +137,36 @@ def test_identities(name, V, F):
     Theta = np.mod(np.arctan2(np.einsum("ei,ei->e", np.cross(a, b), Eh), np.einsum("ei,ei->e", a, b)),
                    2 * np.pi)
     assert np.allclose(Theta - np.pi, phi[inner], atol=1e-13, rtol=0)
-    H_E = cm.edge_mean_curvature(V, F)
+    H_E = ddg.steiner_edge_mean_curvature(V, F)
     assert np.allclose(2 * H_E[inner], (Theta - np.pi) * l[inner], rtol=0, atol=1e-13)
     assert np.all(H_E[topo.is_boundary_edge] == 0)
     # trace of the vertex tensor = 2 H_v (edge-based), and C(v) symmetric
-    Cv = cm.vertex_curvature_tensors(V, F)
-    assert np.allclose(np.trace(Cv, axis1=1, axis2=2), 2 * cm.vertex_mean_curvature(V, F), rtol=0, atol=2e-13)
+    Cv = ddg.vertex_curvature_tensors(V, F)
+    assert np.allclose(np.trace(Cv, axis1=1, axis2=2), 2 * ddg.steiner_vertex_mean_curvature(V, F), rtol=0, atol=2e-13)
     assert np.allclose(Cv, np.swapaxes(Cv, 1, 2), rtol=0, atol=1e-13)
-    assert np.isclose(cm.vertex_mean_curvature(V, F, integrated=True).sum(), H_E.sum(), rtol=0, atol=2e-12)
+    assert np.isclose(ddg.steiner_vertex_mean_curvature(V, F, integrated=True).sum(), H_E.sum(), rtol=0, atol=2e-12)
     # triangle operator: trace = closed form, ambient version kills the normal
-    S = cm.triangle_shape_operators(V, F)
+    S = ddg.triangle_shape_operators(V, F)
     closed = -(np.cos((np.pi + phi[topo.face_edges]) / 2) * ddg.face_edge_lengths(V, F)).sum(1) \
         / ddg.face_areas(V, F)
     assert np.allclose(np.trace(S, axis1=1, axis2=2), closed, rtol=0, atol=5e-12)
-    assert np.allclose(2 * cm.triangle_mean_curvature(V, F), closed, rtol=0, atol=5e-12)
-    S3 = cm.triangle_shape_operators(V, F, frame="ambient")
+    assert np.allclose(2 * ddg.shape_operator_mean_curvature(V, F), closed, rtol=0, atol=5e-12)
+    S3 = ddg.triangle_shape_operators(V, F, frame="ambient")
     assert np.allclose(np.einsum("fij,fj->fi", S3, Nf), 0, atol=1e-13, rtol=0)
     # Crouzeix-Raviart: -1/2 L_cr applied to the midpoints on interior edges
     L, M = ddg.crouzeix_raviart_laplacian(V, F)
     mid = 0.5 * (V[i] + V[j])
-    HN = cm.crouzeix_raviart_mean_curvature(V, F, integrated=True)
+    HN = ddg.crouzeix_raviart_mean_curvature(V, F, integrated=True)
     assert np.allclose((-0.5 * (L @ mid))[inner], HN[inner], atol=5e-13, rtol=0)
     assert np.all(HN[topo.is_boundary_edge] == 0)
-    assert np.allclose(cm.crouzeix_raviart_mean_curvature(V, F), HN / M.diagonal()[:, None],
+    assert np.allclose(ddg.crouzeix_raviart_mean_curvature(V, F), HN / M.diagonal()[:, None],
                        rtol=0, atol=2e-13)
 
 
 def test_ambient_and_parametric_eigenvalues_agree():
     V, F = ddg.torus(1, 0.4, 20, 10, diagonal="random", seed=4)
-    S = cm.triangle_shape_operators(V, F)
-    S3 = cm.triangle_shape_operators(V, F, frame="ambient")
+    S = ddg.triangle_shape_operators(V, F)
+    S3 = ddg.triangle_shape_operators(V, F, frame="ambient")
     N = ddg.face_normals(V, F)
     assert np.allclose(np.einsum("fi,fij,fj->f", N, S3, N), 0, atol=5e-14, rtol=0)
     ev2 = np.sort(np.linalg.eigvals(S).real, axis=1)
@@ -187,14 +186,14 @@ def _tangent_block(S3, n):
 
 def test_sphere_values():
     V, F = ddg.icosphere(4)
-    assert np.allclose(cm.vertex_mean_curvature(V, F), 1, atol=2e-3)
-    kmin, kmax, _, _ = cm.principal_curvatures_from_tensors(V, F)
+    assert np.allclose(ddg.steiner_vertex_mean_curvature(V, F), 1, atol=2e-3)
+    kmin, kmax, _, _ = ddg.principal_curvatures_from_tensors(V, F)
     assert np.allclose(kmin, 1, atol=0.07) and np.allclose(kmax, 1, atol=0.07)
-    assert np.allclose(cm.triangle_mean_curvature(V, F), 1, atol=0.12)
-    HN = cm.crouzeix_raviart_mean_curvature(V, F)
+    assert np.allclose(ddg.shape_operator_mean_curvature(V, F), 1, atol=0.12)
+    HN = ddg.crouzeix_raviart_mean_curvature(V, F)
     mid = V[ddg.Topology(F).edges].mean(axis=1)
     n = mid / np.linalg.norm(mid, axis=1, keepdims=True)
-    assert np.allclose(np.cross(HN, cm.edge_normals(V, F)), 0, atol=5e-14, rtol=0)   # along N_E
+    assert np.allclose(np.cross(HN, ddg.edge_normals(V, F)), 0, atol=5e-14, rtol=0)   # along N_E
     cosang = np.einsum("ei,ei->e", HN, n) / np.linalg.norm(HN, axis=1)
     assert cosang.min() > np.cos(np.radians(0.5))                              # nearly radial
     assert (np.einsum("ei,ei->e", HN, n) > 0.7).all()
@@ -210,18 +209,18 @@ def test_sphere_values():
 @pytest.mark.parametrize("eps", [0.05, 0.3, 1.0])
 def test_steiner_formula_in_minkowski_bounds(make, eps):
     V, F = make()
-    steiner = cm.offset_volume_convex_polytope(V, F, eps)
-    lo, hi = cm.offset_volume_bounds(V, F, eps, subdivisions=4)
+    steiner = ddg.offset_volume_convex_polytope(V, F, eps)
+    lo, hi = ddg.offset_volume_bounds(V, F, eps, subdivisions=4)
     assert lo <= steiner <= hi
     assert (hi - lo) / steiner < 3e-3
     # the check has power: dropping the edge term leaves the bounds
-    H = cm.edge_mean_curvature(V, F).sum()
+    H = ddg.steiner_edge_mean_curvature(V, F).sum()
     assert steiner - eps**2 * H < lo
 
 
 def test_steiner_bounds_tighten():
     V, F = random_hull(3)
-    w = [np.subtract(*cm.offset_volume_bounds(V, F, 0.3, s)[::-1]) for s in (2, 3, 4)]
+    w = [np.subtract(*ddg.offset_volume_bounds(V, F, 0.3, s)[::-1]) for s in (2, 3, 4)]
     ratios = np.array(w[:-1]) / np.array(w[1:])
     assert np.all((ratios > 3.5) & (ratios < 4.5))           # width ~ h^2: factor 4 per step
 
@@ -230,13 +229,13 @@ def test_steiner_bounds_tighten():
 def test_steiner_formula_monte_carlo(make):
     V, F = make()
     eps = 0.3
-    steiner = cm.offset_volume_convex_polytope(V, F, eps)
-    est, se = cm.offset_volume_monte_carlo(V, F, eps, n_samples=100_000, seed=0)
+    steiner = ddg.offset_volume_convex_polytope(V, F, eps)
+    est, se = ddg.offset_volume_monte_carlo(V, F, eps, n_samples=100_000, seed=0)
     assert abs(est - steiner) < 4 * se
-    H = cm.edge_mean_curvature(V, F).sum()
+    H = ddg.steiner_edge_mean_curvature(V, F).sum()
     assert abs(est - (steiner - eps**2 * H)) > 10 * se     # the edge term is measurable
-    assert cm.offset_volume_monte_carlo(V, F, eps, 1000, seed=5) == \
-        cm.offset_volume_monte_carlo(V, F, eps, 1000, seed=5)
+    assert ddg.offset_volume_monte_carlo(V, F, eps, 1000, seed=5) == \
+        ddg.offset_volume_monte_carlo(V, F, eps, 1000, seed=5)
 
 
 def test_convex_hull_mesh_orientation():
@@ -244,9 +243,9 @@ def test_convex_hull_mesh_orientation():
     topo = ddg.Topology(F)
     assert topo.genus == 0 and not topo.is_boundary_edge.any()
     assert (ddg.dihedral_angles(V, F, signed=True) > -1e-12).all()
-    assert cm.enclosed_volume(V, F) > 0
+    assert ddg.enclosed_volume(V, F) > 0
     from scipy.spatial import ConvexHull
-    assert np.isclose(cm.enclosed_volume(V, F), ConvexHull(V).volume, rtol=5e-14, atol=0)
+    assert np.isclose(ddg.enclosed_volume(V, F), ConvexHull(V).volume, rtol=5e-14, atol=0)
     assert np.isclose(ddg.angle_defect(V, F).sum(), 4 * np.pi, rtol=1e-13, atol=0)
 
 
@@ -261,38 +260,38 @@ def test_rigid_motion_and_scaling(rng):
         W = s * V @ Q.T + [0.3, -1.0, 2.0]
         # pointwise quantities scale like 1/s: compare s * f(W) with f(V) (flat edges carry
         # rounding noise of size 1e-16 / s after the translation)
-        assert np.allclose(cm.edge_mean_curvature(W, F) / s, cm.edge_mean_curvature(V, F), rtol=0, atol=5e-11)
-        assert np.allclose(s * cm.vertex_mean_curvature(W, F), cm.vertex_mean_curvature(V, F),
+        assert np.allclose(ddg.steiner_edge_mean_curvature(W, F) / s, ddg.steiner_edge_mean_curvature(V, F), rtol=0, atol=5e-11)
+        assert np.allclose(s * ddg.steiner_vertex_mean_curvature(W, F), ddg.steiner_vertex_mean_curvature(V, F),
                            rtol=0, atol=1e-9)
-        assert np.allclose(s * cm.vertex_curvature_tensors(W, F),
-                           Q @ cm.vertex_curvature_tensors(V, F) @ Q.T, rtol=0, atol=2e-9)
-        k0 = cm.principal_curvatures_from_tensors(V, F)
-        k1 = cm.principal_curvatures_from_tensors(W, F)
+        assert np.allclose(s * ddg.vertex_curvature_tensors(W, F),
+                           Q @ ddg.vertex_curvature_tensors(V, F) @ Q.T, rtol=0, atol=2e-9)
+        k0 = ddg.principal_curvatures_from_tensors(V, F)
+        k1 = ddg.principal_curvatures_from_tensors(W, F)
         assert np.allclose(s * k1[0], k0[0], rtol=0, atol=2e-9)
         assert np.allclose(s * k1[1], k0[1], rtol=5e-10, atol=0)
         assert np.allclose(np.abs(np.einsum("vi,vi->v", k1[3], k0[3] @ Q.T)), 1, atol=0, rtol=1e-13)
-        assert np.allclose(s * cm.triangle_shape_operators(W, F, "ambient"),
-                           Q @ cm.triangle_shape_operators(V, F, "ambient") @ Q.T, rtol=0, atol=2e-9)
-        assert np.allclose(s * cm.triangle_shape_operators(W, F), cm.triangle_shape_operators(V, F),
+        assert np.allclose(s * ddg.triangle_shape_operators(W, F, "ambient"),
+                           Q @ ddg.triangle_shape_operators(V, F, "ambient") @ Q.T, rtol=0, atol=2e-9)
+        assert np.allclose(s * ddg.triangle_shape_operators(W, F), ddg.triangle_shape_operators(V, F),
                            rtol=0, atol=5e-9)
-        assert np.allclose(s * cm.crouzeix_raviart_mean_curvature(W, F),
-                           cm.crouzeix_raviart_mean_curvature(V, F) @ Q.T, rtol=0, atol=2e-9)
-        assert np.allclose(cm.circumradius_to_shortest_edge(W, F), cm.circumradius_to_shortest_edge(V, F),
+        assert np.allclose(s * ddg.crouzeix_raviart_mean_curvature(W, F),
+                           ddg.crouzeix_raviart_mean_curvature(V, F) @ Q.T, rtol=0, atol=2e-9)
+        assert np.allclose(ddg.circumradius_to_shortest_edge(W, F), ddg.circumradius_to_shortest_edge(V, F),
                            rtol=2e-10, atol=0)
     P, G = random_hull(4)
-    v = cm.offset_volume_convex_polytope(P, G, 0.2)
-    assert np.isclose(cm.offset_volume_convex_polytope(3 * P @ Q.T + 1.0, G, 0.6), 27 * v, rtol=5e-14, atol=0)
+    v = ddg.offset_volume_convex_polytope(P, G, 0.2)
+    assert np.isclose(ddg.offset_volume_convex_polytope(3 * P @ Q.T + 1.0, G, 0.6), 27 * v, rtol=5e-14, atol=0)
 
 
 def test_orientation_reversal_flips_mean_curvature():
     V, F = ddg.icosphere(2)
     Fr = F[:, [0, 2, 1]]
-    assert np.allclose(cm.edge_mean_curvature(V, Fr), -cm.edge_mean_curvature(V, F),
+    assert np.allclose(ddg.steiner_edge_mean_curvature(V, Fr), -ddg.steiner_edge_mean_curvature(V, F),
                        rtol=5e-14, atol=0)  # same edge order
-    assert np.allclose(cm.triangle_mean_curvature(V, Fr), -cm.triangle_mean_curvature(V, F),
+    assert np.allclose(ddg.shape_operator_mean_curvature(V, Fr), -ddg.shape_operator_mean_curvature(V, F),
                        rtol=2e-13, atol=0)
     # the CR vector H N does not change: both H and N flip
-    assert np.allclose(cm.crouzeix_raviart_mean_curvature(V, Fr), cm.crouzeix_raviart_mean_curvature(V, F),
+    assert np.allclose(ddg.crouzeix_raviart_mean_curvature(V, Fr), ddg.crouzeix_raviart_mean_curvature(V, F),
                        rtol=0, atol=5e-14)
 
 
@@ -307,19 +306,19 @@ def test_quality_measures():
     cap = np.array([[0.0, 0, 0], [1, 0, 0], [0.5, 0.05, 0]])        # angle ~ 169° at the apex
     V = np.vstack([eq, right + 2, needle + 4, cap + 6])
     F = np.arange(12).reshape(4, 3)
-    rho = cm.circumradius_to_shortest_edge(V, F)
+    rho = ddg.circumradius_to_shortest_edge(V, F)
     assert np.isclose(rho[0], 1 / np.sqrt(3), rtol=5e-14, atol=0)
     assert np.isclose(rho[1], np.sqrt(2) / 2, rtol=5e-14, atol=0)
     theta = ddg.corner_angles(V, F)
     assert np.allclose(rho, 1 / (2 * np.sin(theta.min(axis=1))), rtol=5e-14, atol=0)
-    assert cm.classify_triangles(V, F).tolist() == ["good", "good", "needle", "cap"]
-    st = cm.angle_statistics(V, F)
+    assert ddg.classify_triangles(V, F).tolist() == ["good", "good", "needle", "cap"]
+    st = ddg.angle_statistics(V, F)
     assert np.isclose(st["max"], np.degrees(theta.max()), rtol=5e-14, atol=0)
     assert np.isclose(st["obtuse"], 0.25, rtol=5e-14, atol=0)
     assert np.isclose(st["rho_max"], rho.max(), rtol=5e-14, atol=0)
     assert rho.min() >= 1 / np.sqrt(3) - 1e-15
     Vi, Fi = ddg.icosphere(3)
-    assert (cm.classify_triangles(Vi, Fi) == "good").all()
+    assert (ddg.classify_triangles(Vi, Fi) == "good").all()
 
 
 # --------------------------------------------------------------------------------------
@@ -329,56 +328,56 @@ def test_quality_measures():
 def test_errors():
     V, F = ddg.icosahedron()
     with pytest.raises(ValueError):
-        cm.offset_volume_convex_polytope(V, F, 0.0)
+        ddg.offset_volume_convex_polytope(V, F, 0.0)
     with pytest.raises(ValueError):
-        cm.offset_volume_convex_polytope(V, F, np.nan)
+        ddg.offset_volume_convex_polytope(V, F, np.nan)
     Vd = V.copy()
     Vd[0] *= 0.3                                     # a dent: concave edges
     with pytest.raises(ddg.MeshError, match="not convex"):
-        cm.offset_volume_convex_polytope(Vd, F, 0.1)
+        ddg.offset_volume_convex_polytope(Vd, F, 0.1)
     with pytest.raises(ddg.MeshError, match="closed connected genus-0"):
-        cm.offset_volume_bounds(*ddg.torus(1, 0.4, 12, 6), 0.1)
+        ddg.offset_volume_bounds(*ddg.torus(1, 0.4, 12, 6), 0.1)
     with pytest.raises(ddg.MeshError, match="inward"):
-        cm.offset_volume_convex_polytope(V, F[:, [0, 2, 1]], 0.1)
+        ddg.offset_volume_convex_polytope(V, F[:, [0, 2, 1]], 0.1)
     with pytest.raises(ddg.MeshError, match="closed mesh"):
-        cm.enclosed_volume(*ddg.grid(2, 2))
+        ddg.enclosed_volume(*ddg.grid(2, 2))
     with pytest.raises(ValueError, match="n_samples"):
-        cm.offset_volume_monte_carlo(V, F, 0.1, n_samples=10)
+        ddg.offset_volume_monte_carlo(V, F, 0.1, n_samples=10)
     Vn = V.copy()
     Vn[3, 1] = np.nan
-    for fn in (cm.edge_mean_curvature, cm.vertex_curvature_tensors, cm.triangle_shape_operators,
-               cm.crouzeix_raviart_mean_curvature, cm.circumradius_to_shortest_edge):
+    for fn in (ddg.steiner_edge_mean_curvature, ddg.vertex_curvature_tensors, ddg.triangle_shape_operators,
+               ddg.crouzeix_raviart_mean_curvature, ddg.circumradius_to_shortest_edge):
         with pytest.raises(ddg.MeshError, match="NaN"):
             fn(Vn, F)
     # a zero-area face
     Vz = np.array([[0.0, 0, 0], [1, 0, 0], [2, 0, 0], [0, 1, 0]])
     Fz = np.array([[0, 1, 3], [0, 2, 1]])
-    for fn in (cm.circumradius_to_shortest_edge, cm.triangle_shape_operators,
-               cm.triangle_mean_curvature, cm.edge_curvature_tensors):
+    for fn in (ddg.circumradius_to_shortest_edge, ddg.triangle_shape_operators,
+               ddg.shape_operator_mean_curvature, ddg.edge_curvature_tensors):
         with pytest.raises(ddg.MeshError):
             fn(Vz, Fz)
     with pytest.raises(ValueError, match="frame"):
-        cm.triangle_shape_operators(V, F, frame="world")
+        ddg.triangle_shape_operators(V, F, frame="world")
     with pytest.raises(ValueError, match="min_angle"):
-        cm.classify_triangles(V, F, min_angle=70)
+        ddg.classify_triangles(V, F, min_angle=70)
     with pytest.raises(ValueError):
-        cm.convex_hull_mesh(np.zeros((3, 3)))
+        ddg.convex_hull_mesh(np.zeros((3, 3)))
     with pytest.raises(ValueError, match="kind"):
-        cm.vertex_curvature_tensors(V, F, mass="area")
+        ddg.vertex_curvature_tensors(V, F, mass="area")
     # two faces folded onto each other: the bisecting edge normal does not exist
     Vf = np.array([[0.0, 0, 0], [1, 0, 0], [0.5, 1, 0], [0.5, 1, 1e-17]])
     with pytest.raises(ddg.MeshError, match="fold"):
-        cm.edge_normals(Vf, np.array([[0, 1, 2], [1, 0, 3]]))
+        ddg.edge_normals(Vf, np.array([[0, 1, 2], [1, 0, 3]]))
 
 
 def test_no_nan_escapes():
     """Nearly flat and nearly folded hinges give finite values everywhere."""
     for h in (1e-9, -1e-9, 10.0, -10.0):
         V, F = hinge(h)
-        for fn in (cm.edge_mean_curvature, cm.edge_curvature_tensors, cm.triangle_shape_operators,
-                   cm.triangle_mean_curvature, cm.crouzeix_raviart_mean_curvature,
-                   cm.vertex_mean_curvature, cm.principal_curvatures_from_tensors):
+        for fn in (ddg.steiner_edge_mean_curvature, ddg.edge_curvature_tensors, ddg.triangle_shape_operators,
+                   ddg.shape_operator_mean_curvature, ddg.crouzeix_raviart_mean_curvature,
+                   ddg.steiner_vertex_mean_curvature, ddg.principal_curvatures_from_tensors):
             out = fn(V, F)
             for o in (out if isinstance(out, tuple) else (out,)):
                 assert np.isfinite(o).all()
-        assert np.sign(cm.edge_mean_curvature(V, F)[ddg.Topology(F).interior_edges][0]) == -np.sign(h)
+        assert np.sign(ddg.steiner_edge_mean_curvature(V, F)[ddg.Topology(F).interior_edges][0]) == -np.sign(h)

@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 
 import ddg
-from ddg import curvature_measures as cm
 from conftest import random_rotation
 
 
@@ -41,7 +40,7 @@ def test_symmetric_rank_one_trace_and_kernel(name):
     np.testing.assert_allclose(np.sort(np.abs(ev), axis=1)[:, :2], 0, atol=1e-14)
     np.testing.assert_allclose(nonzero, 2 * np.sin(phi / 2), atol=1e-14)
     E = V[topo.edges[:, 1]] - V[topo.edges[:, 0]]
-    N_E = cm.edge_normals(V, F)
+    N_E = ddg.edge_normals(V, F)
     np.testing.assert_allclose(np.einsum("eij,ej->ei", S, E), 0, atol=1e-14)
     np.testing.assert_allclose(np.einsum("eij,ej->ei", S, N_E), 0, atol=1e-14)
     assert np.all(S[topo.is_boundary_edge] == 0)
@@ -52,7 +51,7 @@ def test_lecture_printed_factor_one_third_breaks_the_trace():
     V, F = ddg.torus(1, 0.4, 24, 12)
     topo = ddg.Topology(F)
     E = V[topo.edges[:, 1]] - V[topo.edges[:, 0]]
-    w = np.cross(cm.edge_normals(V, F), E)
+    w = np.cross(ddg.edge_normals(V, F), E)
     H_E = np.trace(ddg.edge_shape_operators(V, F), axis1=1, axis2=2)
     printed = H_E[:, None, None] / 3 * w[:, :, None] * w[:, None, :]
     l2 = np.einsum("ei,ei->e", E, E)
@@ -106,7 +105,7 @@ def test_taylor_step_minus_two_cos_half_theta():
 def test_first_taylor_term_is_the_edge_curvature_tensor():
     V, F = ddg.torus(1, 0.4, 48, 24)
     S = ddg.edge_shape_operators(V, F)
-    C = cm.edge_curvature_tensors(V, F)                  # phi_E w w^T
+    C = ddg.edge_curvature_tensors(V, F)                  # phi_E w w^T
     phi = ddg.dihedral_angles(V, F, signed=True)
     diff = np.abs(S - C).max(axis=(1, 2))
     assert (diff <= np.abs(phi) ** 3 / 24 + 1e-15).all() and diff.max() > 0
@@ -116,8 +115,8 @@ def test_integrated_along_the_edge_matches_crouzeix_raviart():
     V, F = ddg.genus_surface(2, 1)
     l = ddg.edge_lengths(V, F)
     S = ddg.edge_shape_operators(V, F)
-    HN = cm.crouzeix_raviart_mean_curvature(V, F, integrated=True)   # sin(phi/2) |E| N_E
-    N_E = cm.edge_normals(V, F)
+    HN = ddg.crouzeix_raviart_mean_curvature(V, F, integrated=True)   # sin(phi/2) |E| N_E
+    N_E = ddg.edge_normals(V, F)
     np.testing.assert_allclose(0.5 * l * np.trace(S, axis1=1, axis2=2),
                                np.einsum("ei,ei->e", HN, N_E), atol=1e-14)
 
@@ -188,4 +187,4 @@ def test_triangle_operator_is_the_average_of_the_edge_operators(name):
     t = np.cross(ddg.face_normals(V, F)[:, None, :], ddg.face_edge_vectors(V, F))
     t /= np.linalg.norm(t, axis=2, keepdims=True)
     S = np.einsum("fk,fki,fkj->fij", l[fe] * H_E[fe], t, t) / (2 * ddg.face_areas(V, F))[:, None, None]
-    np.testing.assert_allclose(S, cm.triangle_shape_operators(V, F, frame="ambient"), atol=1e-12)
+    np.testing.assert_allclose(S, ddg.triangle_shape_operators(V, F, frame="ambient"), atol=1e-12)

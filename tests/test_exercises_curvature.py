@@ -8,7 +8,6 @@ import sympy as sp
 
 import ddg
 from exercise_suite import exercise_suite
-from ddg import curvature_measures as cm
 from ddg.exercises import check
 
 CHAPTER = "Discrete curvatures"
@@ -85,7 +84,7 @@ REFERENCES = {
     "angle-defect": [angle_defect_ref, ddg.angle_defect],
     "gauss-bonnet-boundary": [geodesic_curvature_ref, ddg.boundary_geodesic_curvature],
     "mean-curvature-normal": [mean_curvature_normal_ref, ddg.mean_curvature_normal],
-    "edge-mean-curvature": [edge_mean_curvature_ref, cm.edge_mean_curvature],
+    "edge-mean-curvature": [edge_mean_curvature_ref, ddg.steiner_edge_mean_curvature],
     "gauss-bonnet-sum": [gauss_bonnet_sum_ref, 2 * sp.pi * _chi + sp.pi * _n_b,
                          sp.pi * (2 * _chi + _n_b)],
     "cone-angle-defect": [cone_angle_defect_ref, 2 * sp.pi * (1 - sp.sin(_alpha)),

@@ -69,7 +69,7 @@ def _quantities(V, F, Vo, Fo):
         "gaussian_curvature": (-2, lambda: ddg.gaussian_curvature(V, F)),
         "mean_curvature_normal": (-1, lambda: ddg.mean_curvature_normal(V, F)),
         "mean_curvature_normal integrated": (1, lambda: ddg.mean_curvature_normal(V, F, integrated=True)),
-        "mean_curvature": (-1, lambda: ddg.mean_curvature(V, F)),
+        "mean_curvature": (-1, lambda: ddg.cotan_mean_curvature(V, F)),
         "principal_curvatures": (-1, lambda: np.stack(ddg.principal_curvatures(V, F, clip=True))),
         "poisson": (2, lambda: ddg.solve_poisson(Vo, Fo, np.ones(len(Vo)), dirichlet=(bnd, 0.0))),
     }

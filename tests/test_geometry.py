@@ -136,7 +136,7 @@ def test_closed_meshes_are_outward(name, V, F, genus):
 def _normal_orders(meshes, weighting):
     errs = []
     for V, F in meshes:
-        exact = ddg.Sphere().normal(V)
+        exact = ddg.ExactSphere().normal(V)
         errs.append(np.linalg.norm(ddg.vertex_normals(V, F, weighting) - exact, axis=1).max())
     errs = np.array(errs)
     return np.log2(errs[:-1] / errs[1:])  # h halves from one mesh to the next
@@ -157,7 +157,7 @@ def test_vertex_normals_on_the_icosphere_converge_at_first_order(weighting):
 
 
 def test_vertex_normals_on_the_torus_converge_at_second_order():
-    torus = ddg.Torus(1.0, 0.4)
+    torus = ddg.ExactTorus(1.0, 0.4)
     errs = []
     for n in (24, 48, 96):
         V, F = ddg.torus(1.0, 0.4, n, n // 2, diagonal="alternating")

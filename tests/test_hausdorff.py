@@ -19,7 +19,7 @@ def _brute_closest(P, V, F):
     X = V[F]
     d = np.empty(len(P))
     for k, p in enumerate(P):
-        q = cv.point_triangle_closest(np.repeat(p[None], len(F), 0), X[:, 0], X[:, 1], X[:, 2])
+        q = ddg.point_triangle_closest(np.repeat(p[None], len(F), 0), X[:, 0], X[:, 1], X[:, 2])
         d[k] = np.linalg.norm(q - p, axis=1).min()
     return d
 
@@ -51,12 +51,12 @@ def test_kernel_matches_the_numpy_reference_including_degenerate_triangles():
     C[40:80] = A[40:80] + 0.3 * (B[40:80] - A[40:80])  # collinear corners
     B[80:100] = C[80:100] = A[80:100]  # a point
     P = 2 * rng.normal(size=(400, 3))
-    ref = cv.point_triangle_closest(P, A, B, C)
+    ref = ddg.point_triangle_closest(P, A, B, C)
     assert np.isfinite(ref).all()
     got = np.array([_bvh.closest_on_triangle(*P[k], *A[k], *B[k], *C[k]) for k in range(400)])
     assert np.abs(got - ref).max() < 1e-14
     # the degenerate ones by hand: nearest point of the segment / the point
-    seg = cv._segment_closest(P[:40], A[:40], C[:40])
+    seg = ddg.geometry._segment_closest(P[:40], A[:40], C[:40])
     assert np.abs(ref[:40] - seg).max() < 1e-14
     assert np.array_equal(ref[80:100], A[80:100])
 
@@ -70,7 +70,7 @@ def test_closest_points_on_mesh_match_brute_force_with_degenerate_faces():
     assert np.abs(dist - _brute_closest(P, V, F)).max() < 1e-14
     assert np.allclose(np.linalg.norm(Q - P, axis=1), dist, atol=1e-15)
     X = V[F[face]]
-    again = cv.point_triangle_closest(P, X[:, 0], X[:, 1], X[:, 2])
+    again = ddg.point_triangle_closest(P, X[:, 0], X[:, 1], X[:, 2])
     assert np.abs(again - Q).max() < 1e-14  # Q lies on the face reported
 
 
@@ -204,7 +204,7 @@ def test_hausdorff_errors():
     with pytest.raises(ValueError, match="B holds no points"):
         ddg.hausdorff_distance(A, np.zeros((0, 3)))
     with pytest.raises(ValueError, match="no points to measure from"):
-        ddg.hausdorff_distance(A, ddg.Sphere(), surface_samples=np.zeros((0, 3)))
+        ddg.hausdorff_distance(A, ddg.ExactSphere(), surface_samples=np.zeros((0, 3)))
     with pytest.raises(OverflowError, match="largest float64"):
         far = np.array([[1.0, 1, 1], [1, 1, 0.9], [1, 0.9, 1]]) * 1.5e308
         ddg.hausdorff_distance((far, A[1]), (-far, A[1]))
@@ -216,13 +216,13 @@ def test_triangle_upper_bound_kernel_matches_brute_force():
     V, F = ddg.torus(1, 0.4, 12, 6, diagonal="random", seed=4)
     rng = np.random.default_rng(2)
     T = rng.uniform(-1.5, 1.5, (40, 1, 3)) + 0.2 * rng.normal(size=(40, 3, 3))
-    tree = cv._FaceTree(V, F)
+    tree = ddg.geometry._FaceTree(V, F)
     got = tree.upper_bounds(T, np.full((40, 3), -1))
     hinted = tree.upper_bounds(T, rng.integers(0, len(F), (40, 3)))
     X = V[F]
     want = np.empty(40)
     for k in range(40):
-        d = [np.linalg.norm(cv.point_triangle_closest(np.repeat(T[k, c][None], len(F), 0),
+        d = [np.linalg.norm(ddg.point_triangle_closest(np.repeat(T[k, c][None], len(F), 0),
                                                       X[:, 0], X[:, 1], X[:, 2]) - T[k, c], axis=1)
              for c in range(3)]
         want[k] = np.max(d, axis=0).min()

@@ -315,7 +315,7 @@ def test_pointwise_laplacian_on_the_icosphere_first_order_or_none():
 
 
 def _torus_laplacian_of_z(V, R, r):
-    th, _ = ddg.Torus(R, r).angles(V)
+    th, _ = ddg.ExactTorus(R, r).angles(V)
     # Delta_S z = -2 H n_z = -sin(th) (R + 2 r cos th) / (r (R + r cos th))
     return -np.sin(th) * (R + 2 * r * np.cos(th)) / (r * (R + r * np.cos(th)))
 

@@ -46,7 +46,7 @@ def test_sphere_mesh_area_converges_at_second_order():
 def test_torus_samples_both_representations():
     R, r = 1.3, 0.5
     V, F = ddg.torus(R, r, 30, 14)
-    T = ddg.Torus(R, r)
+    T = ddg.ExactTorus(R, r)
     assert np.abs(T.implicit(V)).max() < 5e-13
     assert np.allclose(T.project(V), V, rtol=0, atol=5e-14)
     theta, phi = T.angles(V)
@@ -61,14 +61,14 @@ def test_torus_samples_both_representations():
 
 def test_exact_curvatures_of_the_analytic_surfaces():
     P = ddg.icosphere(1)[0] * 3.0
-    S = ddg.Sphere(3.0)
+    S = ddg.ExactSphere(3.0)
     k1, k2 = S.principal_curvatures(P)
     assert np.allclose([k1, k2], 1 / 3, rtol=5e-14, atol=0)
     assert np.allclose(S.mean_curvature(P), 1 / 3, rtol=5e-14, atol=0)
     assert np.allclose(S.gaussian_curvature(P), 1 / 9, rtol=5e-14, atol=0)
     assert np.allclose(S.normal(P), P / 3, rtol=0, atol=5e-14)
     assert S.area == pytest.approx(36 * np.pi, rel=5e-14, abs=0)
-    T = ddg.Torus(2.0, 0.5)
+    T = ddg.ExactTorus(2.0, 0.5)
     outer, inner, top = T.point(0, 0)[None], T.point(np.pi, 0)[None], T.point(np.pi / 2, 0)[None]
     assert T.gaussian_curvature(outer)[0] == pytest.approx(1 / (0.5 * 2.5), rel=5e-14, abs=0)
     assert T.gaussian_curvature(inner)[0] == pytest.approx(-1 / (0.5 * 1.5), rel=5e-14, abs=0)
@@ -76,7 +76,7 @@ def test_exact_curvatures_of_the_analytic_surfaces():
     kmin, kmax = T.principal_curvatures(inner)
     assert (kmin[0], kmax[0]) == pytest.approx((-1 / 1.5, 2.0), rel=5e-14, abs=0)
     assert T.mean_curvature(outer)[0] == pytest.approx(0.5 * (2 + 1 / 2.5), rel=5e-14, abs=0)
-    C = ddg.Cylinder(2.0)
+    C = ddg.ExactCylinder(2.0)
     Pc = np.array([[2.0, 0, 5], [0, -2, 1]])
     assert np.allclose(C.normal(Pc), [[1, 0, 0], [0, -1, 0]], rtol=0, atol=5e-14)
     assert np.allclose(C.mean_curvature(Pc), 0.25, rtol=5e-14, atol=0)
@@ -213,4 +213,4 @@ def test_bad_parameters(call):
 
 def test_points_must_be_k_by_3():
     with pytest.raises(ValueError, match="points must have shape"):
-        ddg.Sphere().normal(np.zeros(3))
+        ddg.ExactSphere().normal(np.zeros(3))

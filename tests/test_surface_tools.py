@@ -1,4 +1,4 @@
-"""ddg.surface_tools: numeric fields agree with the symbolic ones of ddg.surfaces, integrals
+"""ddg.surfaces.surface_fields and integrate: numeric fields agree with the symbolic ones of ddg.surfaces, integrals
 match closed forms (areas, Gauss–Bonnet), relative shape operators of isometries."""
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ import pytest
 import sympy as sp
 
 from ddg import surfaces
-from ddg.surface_tools import integrate, relative_shape_operator, surface_fields
+from ddg.surfaces import integrate, relative_shape_operator, surface_fields
 
 RNG = np.random.default_rng(0)
 
@@ -20,12 +20,12 @@ def _params(s, k=20):
 
 
 @pytest.mark.parametrize("make", [
-    lambda: surfaces.sphere(1.5, simplify=False),
-    lambda: surfaces.torus(1.0, 0.4, simplify=False),
-    lambda: surfaces.cylinder(0.7, simplify=False),
-    lambda: surfaces.saddle(0.8, simplify=False),
-    lambda: surfaces.catenoid(simplify=False),
-    lambda: surfaces.helicoid(simplify=False),
+    lambda: surfaces.parametric_sphere(1.5, simplify=False),
+    lambda: surfaces.parametric_torus(1.0, 0.4, simplify=False),
+    lambda: surfaces.parametric_cylinder(0.7, simplify=False),
+    lambda: surfaces.parametric_saddle(0.8, simplify=False),
+    lambda: surfaces.parametric_catenoid(simplify=False),
+    lambda: surfaces.parametric_helicoid(simplify=False),
 ], ids=["sphere", "torus", "cylinder", "saddle", "catenoid", "helicoid"])
 def test_fields_match_parametric_surface_evaluate(make):
     s = make()
@@ -51,7 +51,7 @@ def test_fields_match_parametric_surface_evaluate(make):
 
 def test_ellipsoid_known_gaussian_curvature():
     a, b, c = 1.0, 0.8, 0.6
-    s = surfaces.ellipsoid(a, b, c)
+    s = surfaces.parametric_ellipsoid(a, b, c)
     u, v = _params(s)
     f = surface_fields(s, u, v)
     x, y, z = f["x"].T
@@ -60,7 +60,7 @@ def test_ellipsoid_known_gaussian_curvature():
 
 
 def test_broadcasting_and_scalar_input():
-    s = surfaces.sphere(simplify=False)
+    s = surfaces.parametric_sphere(simplify=False)
     f = surface_fields(s, 0.3, 1.0)
     assert f["x"].shape == (3,) and f["S"].shape == (2, 2) and f["K"].shape == ()
     f = surface_fields(s, np.zeros((4, 1)), np.linspace(0.5, 1.5, 3))
@@ -68,7 +68,7 @@ def test_broadcasting_and_scalar_input():
 
 
 def test_singular_points_raise_or_give_nan():
-    s = surfaces.sphere(simplify=False)
+    s = surfaces.parametric_sphere(simplify=False)
     with pytest.raises(ValueError, match="not regular"):
         surface_fields(s, [0.1, 0.2], [1.0, 0.0])          # the south pole v = 0
     f = surface_fields(s, [0.1, 0.2], [1.0, 0.0], allow_singular=True)
@@ -81,18 +81,18 @@ def test_singular_points_raise_or_give_nan():
 
 @pytest.mark.parametrize("scale", [1e-4, 1.0, 1e4])
 def test_areas_and_gauss_bonnet(scale):
-    sph = surfaces.sphere(scale, simplify=False)
-    tor = surfaces.torus(scale, 0.4 * scale, simplify=False)
+    sph = surfaces.parametric_sphere(scale, simplify=False)
+    tor = surfaces.parametric_torus(scale, 0.4 * scale, simplify=False)
     assert np.isclose(integrate(sph), 4 * np.pi * scale**2, rtol=1e-12)
     assert np.isclose(integrate(tor), 4 * np.pi**2 * 0.4 * scale**2, rtol=1e-12)
     assert np.isclose(integrate(sph, "K"), 4 * np.pi, rtol=1e-12, atol=0)      # scale invariant
     assert abs(integrate(tor, "K")) < 1e-12
-    assert np.isclose(integrate(surfaces.ellipsoid(scale, 0.8 * scale, 0.6 * scale), "K"),
+    assert np.isclose(integrate(surfaces.parametric_ellipsoid(scale, 0.8 * scale, 0.6 * scale), "K"),
                       4 * np.pi, rtol=1e-12, atol=0)
 
 
 def test_integrate_callable_subdomain_and_errors():
-    s = surfaces.sphere(simplify=False)
+    s = surfaces.parametric_sphere(simplify=False)
     # spherical cap v <= alpha around the south pole: area 2 pi (1 - cos alpha)
     alpha = 0.7
     cap = integrate(s, n=(64, 32), domain=((0, 2 * np.pi), (0, alpha)))
@@ -112,16 +112,16 @@ def test_relative_shape_operator_plane_to_cylinder_and_associate_family():
     r = sp.Rational(1, 2)
     bent = surfaces.ParametricSurface((r * sp.cos(u / r), r * sp.sin(u / r), v), u, v,
                                       simplify=False)
-    out = relative_shape_operator(surfaces.plane(simplify=False), bent,
+    out = relative_shape_operator(surfaces.parametric_plane(simplify=False), bent,
                                   RNG.uniform(0, 3, 10), RNG.uniform(0, 1, 10))
     assert np.allclose(out["isometry_defect"], 0, atol=1e-15)
     assert np.allclose(out["S_star"], np.diag([2.0, 0.0]), rtol=0, atol=5e-14)
     assert np.allclose(out["S_rel"], -np.diag([2.0, 0.0]), rtol=0, atol=5e-14)
     # catenoid -> member t of the associate family: isometric, |S_rel| = 2|sin(t/2)| |S|
-    cat = surfaces.catenoid(simplify=False)
+    cat = surfaces.parametric_catenoid(simplify=False)
     uu, vv = RNG.uniform(0, 6, 10), RNG.uniform(-1, 1, 10)
     for t in (0.0, 0.4, np.pi / 2):
-        out = relative_shape_operator(cat, surfaces.catenoid_helicoid(t, simplify=False), uu, vv)
+        out = relative_shape_operator(cat, surfaces.parametric_catenoid_helicoid(t, simplify=False), uu, vv)
         assert np.allclose(out["isometry_defect"], 0, atol=1e-14)
         f = surface_fields(cat, uu, vv)
         # norm in a g-orthonormal frame: |A|^2 = tr(A A) for g-self-adjoint A

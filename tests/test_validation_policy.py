@@ -161,7 +161,7 @@ ASSEMBLED = {
     "gaussian_curvature": lambda V, F: ddg.gaussian_curvature(V, F),
     "mean_curvature_normal": lambda V, F: ddg.mean_curvature_normal(V, F),
     "mean_curvature_normal integrated": lambda V, F: ddg.mean_curvature_normal(V, F, integrated=True),
-    "mean_curvature": lambda V, F: ddg.mean_curvature(V, F),
+    "mean_curvature": lambda V, F: ddg.cotan_mean_curvature(V, F),
     "principal_curvatures": lambda V, F: ddg.principal_curvatures(V, F, clip=True),
 }
 
@@ -276,6 +276,6 @@ def test_the_reported_inconsistency_is_gone():
     """cotan_laplacian(V, F) and the masses accepted what Topology and mean_curvature refused."""
     V, F, _ = BAD["one face flipped"]
     for fn in (ddg.cotan_laplacian, ddg.mass_matrix, ddg.vertex_normals, ddg.angle_defect,
-               ddg.mean_curvature_normal, ddg.mean_curvature):
+               ddg.mean_curvature_normal, ddg.cotan_mean_curvature):
         with pytest.raises(ddg.MeshError, match="inconsistently oriented"):
             fn(V, F)

@@ -36,16 +36,14 @@ import numpy as np
 from ..convergence import hausdorff_distance, lantern_area, normal_deviation
 from ..geometry import surface_area
 from ..mesh import Topology
-from ..operators import cotan_laplacian
+from ..laplacians import cotan_laplacian
 from ..shapes import (
-    Cylinder,
-    Sphere,
-    Torus,
     criss_cross_cylinder,
     icosphere,
     schwarz_lantern,
     torus,
 )
+from ..surfaces import ExactCylinder, ExactSphere, ExactTorus
 from . import _is_sympy, exercise
 from .normals import _call, _close
 
@@ -170,7 +168,7 @@ ex = exercise("normal-deviation", "angle between face normals and the surface no
 def _(fn):
     for m, n in ((4, 8), (64, 8), (10, 30)):
         V, F = schwarz_lantern(m, n)
-        got = _call(lambda V_, F_: fn(V_, F_, Cylinder()), V, F, (len(F),))
+        got = _call(lambda V_, F_: fn(V_, F_, ExactCylinder()), V, F, (len(F),))
         want = np.full(len(F), np.arctan(m * (1 - np.cos(np.pi / n))))
         _close(got[:, None], want[:, None], 1e-9, f"lantern m = {m}, n = {n}")
 
@@ -183,7 +181,7 @@ def _(fn):
     V = V * (1 + 0.05 * rng.standard_normal((len(V), 1)))
     Vt, Ft = torus(1.0, 0.4, 24, 12)
     Vt = Vt + 0.01 * rng.standard_normal(Vt.shape)
-    for (X, T, S, name) in ((V, F, Sphere(), "jittered sphere"), (Vt, Ft, Torus(1.0, 0.4), "torus")):
+    for (X, T, S, name) in ((V, F, ExactSphere(), "jittered sphere"), (Vt, Ft, ExactTorus(1.0, 0.4), "torus")):
         got = _call(lambda V_, F_: fn(V_, F_, S), X, T, (len(T),))
         _close(got[:, None], normal_deviation(X, T, S)[:, None], 1e-9, name)
 
@@ -193,8 +191,8 @@ def _(fn):
 def _(fn):
     V, F = icosphere(2)
     flipped = F[:, ::-1].copy()
-    got = _call(lambda V_, F_: fn(V_, F_, Sphere()), V, flipped, (len(F),))
-    want = np.pi - normal_deviation(V, F, Sphere())
+    got = _call(lambda V_, F_: fn(V_, F_, ExactSphere()), V, flipped, (len(F),))
+    want = np.pi - normal_deviation(V, F, ExactSphere())
     _close(got[:, None], want[:, None], 1e-9, "reversed icosphere")
 
 
@@ -213,7 +211,7 @@ def _(fn):
         V, F = criss_cross_cylinder(n)
         got = _call(fn, V, F, (len(V), 3))
         inner = ~Topology(F).is_boundary_vertex
-        want = 2 * (1 - np.cos(np.pi / n)) * Cylinder().normal(V)
+        want = 2 * (1 - np.cos(np.pi / n)) * ExactCylinder().normal(V)
         _close(got[inner], want[inner], 1e-12, f"criss-cross cylinder n = {n}, interior vertices")
 
 
@@ -352,7 +350,7 @@ def _(answer):
     for n in (3, 5, 12):
         V, F = criss_cross_cylinder(n)
         inner = ~Topology(F).is_boundary_vertex
-        HN = np.einsum("vi,vi->v", -(cotan_laplacian(V, F) @ V), Cylinder().normal(V))[inner]
+        HN = np.einsum("vi,vi->v", -(cotan_laplacian(V, F) @ V), ExactCylinder().normal(V))[inner]
         h = 2 * np.sin(np.pi / (2 * n))
         got = f(h)
         if not np.allclose(HN, got, rtol=1e-9, atol=1e-14):

@@ -20,7 +20,7 @@ name                       the reader implements
 
 Every check compares with a value worked out by hand, an exact identity (Gauss–Bonnet,
 Steiner's formula against independent offset-volume bounds), or the reference
-implementation in :mod:`ddg.curvature` / :mod:`ddg.curvature_measures` on generated meshes
+implementation in :mod:`ddg.curvature` on generated meshes
 with fixed seeds, and raises ``AssertionError`` with a message that says what differed.
 """
 
@@ -33,16 +33,13 @@ from ..curvature import (
     boundary_geodesic_curvature,
     curve_curvature,
     mean_curvature_normal,
-)
-from ..curvature_measures import (
-    convex_hull_mesh,
-    edge_mean_curvature,
-    enclosed_volume,
     offset_volume_bounds,
+    steiner_edge_mean_curvature,
 )
-from ..geometry import surface_area
+from ..geometry import enclosed_volume, surface_area
 from ..mesh import Topology
 from ..shapes import (
+    convex_hull_mesh,
     cylinder,
     genus_surface,
     grid,
@@ -330,11 +327,11 @@ def _(fn):
                              f"offset volume lies in [{lo:.6f}, {hi:.6f}].")
 
 
-@ex.add("equals ddg.curvature_measures.edge_mean_curvature on a genus-2 surface and a height field",
+@ex.add("equals ddg.steiner_edge_mean_curvature on a genus-2 surface and a height field",
         hint="order the result like Topology(F).edges.")
 def _(fn):
     for V, F in (genus_surface(2, 1), _height_field(10)):
-        _close(_edge_call(fn, V, F)[:, None], edge_mean_curvature(V, F)[:, None], 1e-12,
+        _close(_edge_call(fn, V, F)[:, None], steiner_edge_mean_curvature(V, F)[:, None], 1e-12,
                "edge mean curvature")
 
 

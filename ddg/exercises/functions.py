@@ -27,7 +27,7 @@ seeds) and recognise the typical wrong answers (a forgotten Jacobian, the lumped
 missing :math:`G^{-1}`, ...), naming the step of the derivation that went wrong.
 
 Every check compares with a value worked out by hand, an identity, or the reference
-implementation in :mod:`ddg.operators` on generated meshes with fixed seeds, and raises
+implementation in :mod:`ddg.functions` on generated meshes with fixed seeds, and raises
 ``AssertionError`` with a message that says what differed.
 """
 
@@ -37,12 +37,8 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..geometry import face_areas, face_normals, surface_area
-from ..operators import (
-    barycentric_coordinates,
-    cotan_laplacian,
-    face_gradient,
-    hat_function_gradients,
-)
+from ..functions import barycentric_coordinates, face_gradient, hat_function_gradients
+from ..laplacians import cotan_laplacian
 from ..shapes import grid, torus
 from . import exercise
 from ._calls import call_on_copies

@@ -23,7 +23,7 @@ name                           the reader implements
 =============================  ================================================================
 
 Matrices may be returned dense or as SciPy sparse matrices. Every check compares with a value
-worked out by hand, an identity, or the reference implementation in :mod:`ddg.operators` on
+worked out by hand, an identity, or the reference implementation in :mod:`ddg.laplacians` on
 generated meshes with fixed seeds, and raises ``AssertionError`` saying what differed.
 
 The two derivation exercises take a formula: a function of the named arguments (NumPy or
@@ -40,7 +40,7 @@ import scipy.sparse as sp
 
 from ..geometry import vertex_areas
 from ..mesh import Topology
-from ..operators import (
+from ..laplacians import (
     ImplicitDiffusion,
     cotan_laplacian,
     cotan_weights,

@@ -41,8 +41,6 @@ from ..geometry import (
 from ..cells import corner_cell_pieces, polygon_area
 from ..mesh import Topology
 from ..shapes import (
-    Sphere,
-    Torus,
     cylinder,
     genus_surface,
     grid,
@@ -50,6 +48,7 @@ from ..shapes import (
     tetrahedron,
     torus,
 )
+from ..surfaces import ExactSphere, ExactTorus
 from . import exercise
 from ._calls import call_on_copies
 from ._samples import height_field as _hf
@@ -157,12 +156,12 @@ def _(fn):
     V, F = icosphere(2)
     N = _call(fn, V, F, (len(F), 3))
     c = V[F].mean(axis=1)
-    if not (np.einsum("fi,fi->f", N, Sphere().normal(c)) > 0.9).all():
+    if not (np.einsum("fi,fi->f", N, ExactSphere().normal(c)) > 0.9).all():
         raise AssertionError("some icosphere normals point inward (or are not normals).")
     V, F = torus(n_major=16, n_minor=8, diagonal="random", seed=2)
     N = _call(fn, V, F, (len(F), 3))
     c = V[F].mean(axis=1)
-    if not (np.einsum("fi,fi->f", N, Torus().normal(c)) > 0.5).all():
+    if not (np.einsum("fi,fi->f", N, ExactTorus().normal(c)) > 0.5).all():
         raise AssertionError("some torus normals point inward (or are not normals).")
 
 

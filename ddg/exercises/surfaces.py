@@ -26,7 +26,7 @@ formulas get a message naming the step that went wrong.
 
 A parametrization ``x`` is a function of two arrays ``u, v`` of one shape ``s`` returning the
 points, shape ``s + (3,)``. The references are the exact fields of :mod:`ddg.surfaces`
-(evaluated by :func:`ddg.surface_tools.surface_fields`) at random parameters with fixed seeds,
+(evaluated by :func:`ddg.surfaces.surface_fields`) at random parameters with fixed seeds,
 and closed-form areas.
 """
 
@@ -35,7 +35,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import surfaces as _surfaces
-from ..surface_tools import surface_fields
+from ..surfaces import surface_fields
 from . import exercise
 from ._calls import call_on_copies
 
@@ -50,13 +50,13 @@ def _surface(name):
     """The reference surfaces, built once (sympy) and reused by every check."""
     if name not in _SURF:
         make = {
-            "sphere2": lambda: _surfaces.sphere(2.0, simplify=False),
-            "torus": lambda: _surfaces.torus(1.0, 0.4, simplify=False),
-            "ellipsoid": lambda: _surfaces.ellipsoid(1.0, 0.8, 0.6),
-            "cylinder": lambda: _surfaces.cylinder(0.5, simplify=False),
-            "saddle": lambda: _surfaces.saddle(0.8, simplify=False),
-            "catenoid": lambda: _surfaces.catenoid(simplify=False),
-            "helicoid": lambda: _surfaces.helicoid(simplify=False),
+            "sphere2": lambda: _surfaces.parametric_sphere(2.0, simplify=False),
+            "torus": lambda: _surfaces.parametric_torus(1.0, 0.4, simplify=False),
+            "ellipsoid": lambda: _surfaces.parametric_ellipsoid(1.0, 0.8, 0.6),
+            "cylinder": lambda: _surfaces.parametric_cylinder(0.5, simplify=False),
+            "saddle": lambda: _surfaces.parametric_saddle(0.8, simplify=False),
+            "catenoid": lambda: _surfaces.parametric_catenoid(simplify=False),
+            "helicoid": lambda: _surfaces.parametric_helicoid(simplify=False),
         }[name]
         _SURF[name] = make()
     return _SURF[name]
@@ -441,7 +441,7 @@ def _graph_H(fx, fy, fxx, fxy, fyy):
 
 
 def _graph_fields(seed=0):
-    """Derivatives of three graphs at random points and their exact K, H (ddg.surface_tools)."""
+    """Derivatives of three graphs at random points and their exact K, H (ddg.surfaces.surface_fields)."""
     import sympy
 
     u, v = sympy.symbols("u v", real=True)
@@ -521,7 +521,7 @@ def _(answer):
 
 
 @ex.add("three graphs (paraboloid, saddle, a sine hill) at random points: the K of "
-        "ddg.surface_tools.surface_fields",
+        "ddg.surfaces.surface_fields",
         hint="your formula is evaluated at the derivatives of each f; it must not use x or y.")
 def _(answer):
     d, K, _ = _graph_fields(1)
@@ -552,7 +552,7 @@ def _(answer):
 
 
 @ex.add("three graphs (paraboloid, saddle, a sine hill) at random points: the H of "
-        "ddg.surface_tools.surface_fields",
+        "ddg.surfaces.surface_fields",
         hint="the book's H = ½(κ1 + κ2) with the normal x_u × x_v / |x_u × x_v|.")
 def _(answer):
     d, _, H = _graph_fields(2)
