@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import ddg
+from ddg import _reference
 from conftest import all_meshes, closed_meshes, random_rotation, shared_mesh_path
 
 RIGHT_V = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]])
@@ -17,18 +18,20 @@ RIGHT_F = np.array([[0, 1, 2]])
 # --------------------------------------------------------------------------------------
 
 def test_one_right_triangle():
-    assert ddg.face_areas(RIGHT_V, RIGHT_F) == pytest.approx([0.5])
-    assert np.allclose(ddg.face_normals(RIGHT_V, RIGHT_F), [[0, 0, 1]])
-    assert np.allclose(ddg.corner_angles(RIGHT_V, RIGHT_F), [[np.pi / 2, np.pi / 4, np.pi / 4]])
-    assert np.allclose(ddg.corner_cotangents(RIGHT_V, RIGHT_F), [[0, 1, 1]], atol=1e-15)
+    # every value below is reached exactly (0 measured): tolerances of a few rounding units
+    assert ddg.face_areas(RIGHT_V, RIGHT_F) == pytest.approx([0.5], rel=1e-15, abs=0)
+    assert np.allclose(ddg.face_normals(RIGHT_V, RIGHT_F), [[0, 0, 1]], rtol=0, atol=1e-15)
+    assert np.allclose(ddg.corner_angles(RIGHT_V, RIGHT_F), [[np.pi / 2, np.pi / 4, np.pi / 4]],
+                       rtol=0, atol=1e-15)
+    assert np.allclose(ddg.corner_cotangents(RIGHT_V, RIGHT_F), [[0, 1, 1]], rtol=0, atol=1e-15)
     # the edge opposite corner c, counter-clockwise
     E = ddg.face_edge_vectors(RIGHT_V, RIGHT_F)[0]
-    assert np.allclose(E, [[-1, 1, 0], [0, -1, 0], [1, 0, 0]])
-    assert np.allclose(ddg.face_edge_lengths(RIGHT_V, RIGHT_F), [[np.sqrt(2), 1, 1]])
+    assert np.allclose(E, [[-1, 1, 0], [0, -1, 0], [1, 0, 0]], rtol=0, atol=1e-15)
+    assert np.allclose(ddg.face_edge_lengths(RIGHT_V, RIGHT_F), [[np.sqrt(2), 1, 1]], rtol=0, atol=1e-15)
     # right angle: the circumcentre is the midpoint of the hypotenuse, Voronoi = mixed
-    assert np.allclose(ddg.vertex_areas(RIGHT_V, RIGHT_F, "voronoi"), [0.25, 0.125, 0.125])
-    assert np.allclose(ddg.vertex_areas(RIGHT_V, RIGHT_F, "mixed"), [0.25, 0.125, 0.125])
-    assert np.allclose(ddg.vertex_areas(RIGHT_V, RIGHT_F, "barycentric"), [1 / 6] * 3)
+    assert np.allclose(ddg.vertex_areas(RIGHT_V, RIGHT_F, "voronoi"), [0.25, 0.125, 0.125], rtol=0, atol=1e-15)
+    assert np.allclose(ddg.vertex_areas(RIGHT_V, RIGHT_F, "mixed"), [0.25, 0.125, 0.125], rtol=0, atol=1e-15)
+    assert np.allclose(ddg.vertex_areas(RIGHT_V, RIGHT_F, "barycentric"), [1 / 6] * 3, rtol=0, atol=1e-15)
 
 
 def test_obtuse_triangle_areas_by_hand():
@@ -36,21 +39,21 @@ def test_obtuse_triangle_areas_by_hand():
     V = np.array([[0.0, 0, 0], [1, 0, 0], [np.cos(2 * np.pi / 3), np.sin(2 * np.pi / 3), 0]])
     F = np.array([[0, 1, 2]])
     A = np.sqrt(3) / 4
-    assert ddg.face_areas(V, F)[0] == pytest.approx(A)
-    assert np.allclose(ddg.vertex_areas(V, F, "mixed"), [A / 2, A / 4, A / 4])
+    assert ddg.face_areas(V, F)[0] == pytest.approx(A, rel=1e-14, abs=0)  # 1.3e-16 measured
+    assert np.allclose(ddg.vertex_areas(V, F, "mixed"), [A / 2, A / 4, A / 4], rtol=0, atol=5e-15)
     # circumcentric parts: cot(120) = -1/sqrt(3), cot(30) = sqrt(3); |edges|^2 = 1, 1, 3
     c30, c120 = np.sqrt(3), -1 / np.sqrt(3)
     # corner c gets (1/8)(|e_{c+1}|^2 cot_{c+1} + |e_{c+2}|^2 cot_{c+2})
     vor = [(1 * c30 + 1 * c30) / 8, (1 * c30 + 3 * c120) / 8, (3 * c120 + 1 * c30) / 8]
-    assert np.allclose(vor, [A, 0, 0])  # the circumcentre lies on the far side of edge (1, 2)
-    assert np.allclose(ddg.vertex_areas(V, F, "voronoi"), vor, atol=1e-15)
+    assert np.allclose(vor, [A, 0, 0], rtol=0, atol=1e-14)  # the circumcentre lies on the far side of edge (1, 2)
+    assert np.allclose(ddg.vertex_areas(V, F, "voronoi"), vor, rtol=0, atol=1e-15)
 
 
 def test_regular_tetrahedron_dihedral_angle():
     V, F = ddg.tetrahedron()
     interior = np.arccos(1 / 3)  # angle between the faces
-    assert np.allclose(ddg.dihedral_angles(V, F), np.pi - interior)
-    assert np.allclose(ddg.dihedral_angles(V, F, signed=True), np.pi - interior)
+    assert np.allclose(ddg.dihedral_angles(V, F), np.pi - interior, rtol=0, atol=5e-14)  # 2.2e-16 measured
+    assert np.allclose(ddg.dihedral_angles(V, F, signed=True), np.pi - interior, rtol=0, atol=5e-14)
 
 
 def test_signed_dihedral_ridge_and_ravine():
@@ -62,8 +65,8 @@ def test_signed_dihedral_ridge_and_ravine():
         e = int(np.flatnonzero((t.edges == [0, 1]).all(axis=1))[0])
         phi = ddg.dihedral_angles(V, F, signed=True)
         expected = 2 * np.arctan2(abs(z), 1.0)
-        assert phi[e] == pytest.approx(sign * expected)
-        assert ddg.dihedral_angles(V, F)[e] == pytest.approx(expected)
+        assert phi[e] == pytest.approx(sign * expected, rel=1e-15, abs=0)  # 0 measured
+        assert ddg.dihedral_angles(V, F)[e] == pytest.approx(expected, rel=1e-15, abs=0)
         # boundary edges carry zero
         assert np.all(phi[t.is_boundary_edge] == 0)
 
@@ -92,7 +95,7 @@ def test_vertex_areas_sum_to_the_area(name, V, F):
     total = ddg.surface_area(V, F)
     for kind in ("barycentric", "voronoi", "mixed"):
         A = ddg.vertex_areas(V, F, kind)
-        assert A.sum() == pytest.approx(total, rel=1e-13), kind
+        assert A.sum() == pytest.approx(total, rel=5e-14, abs=0), kind  # 3.8e-16 measured
     assert (ddg.vertex_areas(V, F, "mixed") > 0).all()
 
 
@@ -101,13 +104,13 @@ def test_corner_angles_sum_to_pi(name, V, F):
     theta = ddg.corner_angles(V, F)
     assert np.allclose(theta.sum(axis=1), np.pi, rtol=0, atol=1e-13)
     cot = ddg.corner_cotangents(V, F)
-    assert np.allclose(cot, 1 / np.tan(theta), rtol=1e-10, atol=1e-12)
+    assert np.allclose(cot, 1 / np.tan(theta), rtol=0, atol=2e-13)  # 1.3e-15 measured, |cot| <= 15
 
 
 def test_mixed_equals_voronoi_without_obtuse_triangles():
     V, F = ddg.icosphere(3)
     assert ddg.corner_angles(V, F).max() < np.pi / 2
-    assert np.allclose(ddg.vertex_areas(V, F, "mixed"), ddg.vertex_areas(V, F, "voronoi"), rtol=1e-14)
+    assert np.allclose(ddg.vertex_areas(V, F, "mixed"), ddg.vertex_areas(V, F, "voronoi"), rtol=1e-14, atol=0)
 
 
 def test_voronoi_parts_go_negative_on_obtuse_meshes():
@@ -119,7 +122,7 @@ def test_voronoi_parts_go_negative_on_obtuse_meshes():
     vor = ddg.vertex_areas(V, F, "voronoi")
     mixed = ddg.vertex_areas(V, F, "mixed")
     assert vor.min() < 0 < mixed.min()
-    assert vor.sum() == pytest.approx(mixed.sum())
+    assert vor.sum() == pytest.approx(mixed.sum(), rel=1e-12, abs=0)  # 5.3e-15 measured
 
 
 @pytest.mark.parametrize("name, V, F, genus", closed_meshes(), ids=lambda x: x if isinstance(x, str) else "")
@@ -130,7 +133,7 @@ def test_closed_meshes_are_outward(name, V, F, genus):
     vol = np.sum(A * np.einsum("fi,fi->f", N, V[F].mean(axis=1))) / 3
     assert vol > 0
     # the area-weighted normals of a closed surface cancel
-    assert np.allclose((A[:, None] * N).sum(axis=0), 0, atol=1e-12)
+    assert np.allclose((A[:, None] * N).sum(axis=0), 0, rtol=0, atol=5e-13)  # 4.8e-15 measured
 
 
 def _normal_orders(meshes, weighting):
@@ -142,18 +145,27 @@ def _normal_orders(meshes, weighting):
     return np.log2(errs[:-1] / errs[1:])  # h halves from one mesh to the next
 
 
-@pytest.mark.parametrize("weighting, order", [("uniform", 1), ("area", 1), ("angle", 2)])
-def test_vertex_normal_convergence_orders_on_the_uv_sphere(weighting, order):
+# tol: about 2-3 times the measured |order - nominal| of the last refinement
+@pytest.mark.parametrize("weighting, order, tol", [
+    ("uniform", 1, 1e-2),  # 1.0031 measured
+    ("area", 1, 5e-3),     # 1.0022
+    ("angle", 2, 5e-3),    # 1.9986
+])
+def test_vertex_normal_convergence_orders_on_the_uv_sphere(weighting, order, tol):
     # max-norm error of the unit normal under refinement (h -> h/2): measured order
     orders = _normal_orders([ddg.uv_sphere(n, 2 * n) for n in (16, 32, 64, 128)], weighting)
-    assert abs(orders[-1] - order) < 0.05, orders
+    assert abs(orders[-1] - order) < tol, orders
 
 
-@pytest.mark.parametrize("weighting", ["uniform", "area", "angle"])
-def test_vertex_normals_on_the_icosphere_converge_at_first_order(weighting):
+@pytest.mark.parametrize("weighting, tol", [
+    ("uniform", 1e-2),  # 0.9959 measured
+    ("area", 1e-5),     # 1.0000049
+    ("angle", 2e-4),    # 0.999944
+])
+def test_vertex_normals_on_the_icosphere_converge_at_first_order(weighting, tol):
     # the icosphere's triangles are not symmetric about their vertices: only O(h)
     orders = _normal_orders([ddg.icosphere(s) for s in (3, 4, 5, 6)], weighting)
-    assert abs(orders[-1] - 1) < 0.05, orders
+    assert abs(orders[-1] - 1) < tol, orders
 
 
 def test_vertex_normals_on_the_torus_converge_at_second_order():
@@ -164,7 +176,7 @@ def test_vertex_normals_on_the_torus_converge_at_second_order():
         N = ddg.vertex_normals(V, F, "angle")
         errs.append(np.linalg.norm(N - torus.normal(V), axis=1).max())
     orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
-    assert np.all(orders > 1.8), orders
+    assert np.all(np.abs(orders - 2) < 0.03), orders  # 1.987, 1.997 measured
 
 
 def test_angle_weighted_normal_ignores_the_triangulation_of_flat_parts():
@@ -191,9 +203,10 @@ def test_angle_weighted_normal_ignores_the_triangulation_of_flat_parts():
         for w in normals:
             normals[w].append(ddg.vertex_normals(V, F, w)[o])
     ang = np.array(normals["angle"])
-    assert np.allclose(ang, ang[0], atol=1e-15)
-    assert np.allclose(ang[0], np.ones(3) / np.sqrt(3))
-    assert not np.allclose(np.array(normals["uniform"]), normals["uniform"][0], atol=1e-3)
+    assert np.allclose(ang, ang[0], rtol=0, atol=1e-15)  # 0 measured
+    assert np.allclose(ang[0], np.ones(3) / np.sqrt(3), rtol=0, atol=1e-15)
+    # the uniform normals do depend on the splits: they differ by up to 0.42 (measured)
+    assert not np.allclose(np.array(normals["uniform"]), normals["uniform"][0], rtol=0, atol=0.2)
 
 
 # --------------------------------------------------------------------------------------
@@ -223,20 +236,20 @@ def test_rigid_motion_invariance(mesh, rng):
     q0 = _quantities(V, F)
     q1 = _quantities(V @ Q.T + b, F)
     for key in ("areas", "angles", "lengths", "dihedral", "mixed", "voronoi"):
-        assert np.allclose(q0[key], q1[key], rtol=1e-12, atol=1e-12), key
+        assert np.allclose(q0[key], q1[key], rtol=0, atol=5e-13), key  # 4.4e-15 measured
     for key in ("fn", "vn_angle", "vn_area", "vn_uniform"):
-        assert np.allclose(q0[key] @ Q.T, q1[key], atol=1e-12), key
+        assert np.allclose(q0[key] @ Q.T, q1[key], rtol=0, atol=5e-13), key  # 3.8e-15 measured
 
 
 def test_reflection_flips_the_sign_of_dihedral_angles_only_with_orientation():
     V, F = ddg.torus(1, 0.4, 12, 8)
     phi = ddg.dihedral_angles(V, F, signed=True)
     Vr = V * [1, 1, -1]  # a reflection turns outward normals inward ...
-    assert np.allclose(ddg.dihedral_angles(Vr, F, signed=True), -phi)
+    assert np.allclose(ddg.dihedral_angles(Vr, F, signed=True), -phi, rtol=0, atol=1e-15)  # 0 measured
     Fr = F[:, [0, 2, 1]]  # ... and reversing the faces turns them back
     t, tr = ddg.Topology(F), ddg.Topology(Fr)
     assert np.array_equal(t.edges, tr.edges)
-    assert np.allclose(ddg.dihedral_angles(Vr, Fr, signed=True), phi)
+    assert np.allclose(ddg.dihedral_angles(Vr, Fr, signed=True), phi, rtol=0, atol=1e-15)
 
 
 @pytest.mark.parametrize("s", [1e-6, 0.5, 3.0, 1e6])
@@ -246,7 +259,8 @@ def test_scaling(s):
     q0, q1 = _quantities(V, F), _quantities(s * V, F)
     for key, power in [("areas", 2), ("mixed", 2), ("voronoi", 2), ("lengths", 1), ("angles", 0),
                        ("dihedral", 0), ("fn", 0), ("vn_angle", 0), ("vn_area", 0)]:
-        assert np.allclose(q1[key], s**power * q0[key], rtol=1e-10, atol=1e-12 * s**power), key
+        # 4.4e-15 * s**power measured (the angles)
+        assert np.allclose(q1[key], s**power * q0[key], rtol=0, atol=5e-13 * s**power), key
 
 
 def test_permutation_of_vertices_and_faces(rng):
@@ -255,16 +269,17 @@ def test_permutation_of_vertices_and_faces(rng):
     inv = np.argsort(pv)
     V2, F2 = V[pv], inv[F][pf]
     q0, q1 = _quantities(V, F), _quantities(V2, F2)
+    # per-face values are the same floating-point operations: 0 measured
     for key in ("areas", "fn"):
-        assert np.allclose(q0[key][pf], q1[key]), key
-    assert np.allclose(q0["angles"][pf], q1["angles"])
+        assert np.allclose(q0[key][pf], q1[key], rtol=0, atol=1e-15), key
+    assert np.allclose(q0["angles"][pf], q1["angles"], rtol=0, atol=1e-15)
     for key in ("mixed", "voronoi", "vn_angle", "vn_area", "vn_uniform"):
-        assert np.allclose(q0[key][pv], q1[key]), key
+        assert np.allclose(q0[key][pv], q1[key], rtol=0, atol=5e-14), key  # 2.2e-16 measured
     # edges: compare as dictionaries keyed by the (renumbered) vertex pair
     e0 = {tuple(sorted(e)): (l, d) for e, l, d in zip(inv[ddg.Topology(F).edges], q0["lengths"], q0["dihedral"])}
     e1 = {tuple(e): (l, d) for e, l, d in zip(ddg.Topology(F2).edges, q1["lengths"], q1["dihedral"])}
     assert e0.keys() == e1.keys()
-    assert all(np.allclose(e0[k], e1[k]) for k in e0)
+    assert all(np.allclose(e0[k], e1[k], rtol=0, atol=1e-15) for k in e0)  # 0 measured
 
 
 def test_topology_argument_gives_the_same_results():
@@ -335,36 +350,26 @@ def test_threaded_blocks_match_serial(monkeypatch):
 
 @pytest.mark.parametrize("workers", ["1", "2", "3"])
 def test_compiled_kernels_match_the_numpy_formulas(monkeypatch, workers):
-    """The compiled per-face loops against the formulas written with whole-array NumPy."""
+    """The compiled per-face loops, split over threads, against their NumPy twins (ddg._reference)."""
     monkeypatch.setattr(ddg.geometry, "_PARALLEL_MIN", 100)
     _set_threads(monkeypatch, workers)
     V, F = ddg.grid(12, 9, "jittered", seed=3)
     V = np.column_stack([V[:, 0], V[:, 1], 0.3 * np.sin(3 * V[:, 0]) * V[:, 1]])
     F = np.random.default_rng(4).permutation(F)
-    X = V[F]
-    a, b, e = X[:, 1] - X[:, 0], X[:, 2] - X[:, 0], X[:, 2] - X[:, 1]
-    cr = np.cross(a, b)
-    dbl = np.linalg.norm(cr, axis=1)
-    dots = np.column_stack([(a * b).sum(1), -(a * e).sum(1), (b * e).sum(1)])
-    theta = np.arctan2(dbl[:, None], dots)
-    npf = cr / dbl[:, None]
+    dbl, npf, dots, sqlen = _reference.face_kernel(V, F, unit=True)
+    theta = _reference.vertex_normal_terms(V, F, 2)[1]  # atan2(2A, dots): the corner angles
 
-    def scatter(W):  # (m, 3, 3): vector W[f, c] added to vertex F[f, c]
-        out = np.zeros((len(V), 3))
-        np.add.at(out, F.ravel(), W.reshape(-1, 3))
-        return out / np.linalg.norm(out, axis=1, keepdims=True)
-
-    np.testing.assert_allclose(ddg.face_areas(V, F), dbl / 2, rtol=1e-14)
-    np.testing.assert_allclose(ddg.face_normals(V, F), npf, atol=1e-14)
-    np.testing.assert_allclose(ddg.corner_angles(V, F), theta, atol=1e-14)
-    np.testing.assert_allclose(ddg.corner_cotangents(V, F), dots / dbl[:, None], atol=1e-12)
-    expect = {"uniform": np.repeat(npf[:, None], 3, 1), "area": np.repeat(cr[:, None], 3, 1),
-              "angle": theta[:, :, None] * npf[:, None]}
-    for weighting, W in expect.items():
-        np.testing.assert_allclose(ddg.vertex_normals(V, F, weighting), scatter(W), atol=1e-14)
+    # the same floating-point operations as the kernels: 0 measured; a few rounding units
+    # allowed (atan2 of NumPy and of the C library may differ in the last bit)
+    np.testing.assert_allclose(ddg.face_areas(V, F), dbl / 2, rtol=1e-15, atol=0)
+    np.testing.assert_allclose(ddg.face_normals(V, F), npf, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(ddg.corner_angles(V, F), theta, rtol=0, atol=2e-15)
+    np.testing.assert_allclose(ddg.corner_cotangents(V, F), dots / dbl[:, None], rtol=0, atol=2e-15)
+    for mode, weighting in enumerate(("uniform", "area", "angle")):
+        want = _reference.normalize_rows(_reference.vertex_normal_sums(V, F, mode)[0])[0]
+        np.testing.assert_allclose(ddg.vertex_normals(V, F, weighting), want, rtol=0, atol=1e-15)
     sq = ddg.geometry._face_quantities(V, F, sqlen=True)["sqlen"]
-    np.testing.assert_allclose(sq, np.column_stack([(e * e).sum(1), (b * b).sum(1), (a * a).sum(1)]),
-                               rtol=1e-14)
+    np.testing.assert_allclose(sq, sqlen, rtol=1e-15, atol=0)
 
 
 @pytest.mark.parametrize("workers", ["2", "3", "8"])
@@ -450,7 +455,7 @@ def test_zero_area_faces_raise_instead_of_nan(fn):
 def test_quantities_that_stay_finite_on_degenerate_faces():
     assert ddg.face_areas(DEGENERATE_V, DEGENERATE_F)[1] == 0
     assert np.isfinite(ddg.corner_angles(DEGENERATE_V, DEGENERATE_F)).all()
-    assert ddg.vertex_areas(DEGENERATE_V, DEGENERATE_F, "barycentric").sum() == pytest.approx(0.5)
+    assert ddg.vertex_areas(DEGENERATE_V, DEGENERATE_F, "barycentric").sum() == pytest.approx(0.5, rel=1e-15, abs=0)
 
 
 def test_vanishing_vertex_normal_is_named():
@@ -516,19 +521,20 @@ def test_agreement_with_libigl(which):
     for name, V, F in meshes:
         V = np.ascontiguousarray(V, dtype=np.float64)
         F = np.ascontiguousarray(F, dtype=np.int64)
+        # relative to the largest entry; at most 4.6e-16 measured (spot, fandisk included)
         rel = lambda a, b: np.abs(a - b).max() / np.abs(b).max()  # noqa: E731
-        assert rel(2 * ddg.face_areas(V, F), igl.doublearea(V, F).ravel()) < 1e-12, name
-        assert rel(ddg.face_normals(V, F), igl.per_face_normals(V, F, np.zeros(3))) < 1e-12, name
-        assert rel(ddg.corner_angles(V, F), igl.internal_angles(V, F)) < 1e-12, name
+        assert rel(2 * ddg.face_areas(V, F), igl.doublearea(V, F).ravel()) < 5e-14, name
+        assert rel(ddg.face_normals(V, F), igl.per_face_normals(V, F, np.zeros(3))) < 5e-14, name
+        assert rel(ddg.corner_angles(V, F), igl.internal_angles(V, F)) < 5e-14, name
         for w, t in (("uniform", igl.PER_VERTEX_NORMALS_WEIGHTING_TYPE_UNIFORM),
                      ("area", igl.PER_VERTEX_NORMALS_WEIGHTING_TYPE_AREA),
                      ("angle", igl.PER_VERTEX_NORMALS_WEIGHTING_TYPE_ANGLE)):
-            assert rel(ddg.vertex_normals(V, F, w), igl.per_vertex_normals(V, F, t)) < 1e-12, (name, w)
-        assert rel(ddg.vertex_normals(V, F, "area"), igl.per_vertex_normals(V, F)) < 1e-12
+            assert rel(ddg.vertex_normals(V, F, w), igl.per_vertex_normals(V, F, t)) < 5e-14, (name, w)
+        assert rel(ddg.vertex_normals(V, F, "area"), igl.per_vertex_normals(V, F)) < 5e-14, name
         M_bary = igl.massmatrix(V, F, igl.MASSMATRIX_TYPE_BARYCENTRIC).diagonal()
         M_vor = igl.massmatrix(V, F, igl.MASSMATRIX_TYPE_VORONOI).diagonal()
-        assert rel(ddg.vertex_areas(V, F, "barycentric"), M_bary) < 1e-12, name
-        assert rel(ddg.vertex_areas(V, F, "mixed"), M_vor) < 1e-12, name
+        assert rel(ddg.vertex_areas(V, F, "barycentric"), M_bary) < 5e-14, name
+        assert rel(ddg.vertex_areas(V, F, "mixed"), M_vor) < 5e-14, name
         E, _, EF, EI = igl.edge_flaps(F)
         t = ddg.Topology(F, len(V))
         assert t.n_edges == len(E)
