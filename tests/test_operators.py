@@ -8,6 +8,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 import ddg
+from ddg import _reference
 from conftest import all_meshes, closed_meshes, random_rotation, shared_mesh_path
 
 
@@ -24,29 +25,13 @@ def test_cotan_laplacian_of_one_right_triangle():
     L = _dense(ddg.cotan_laplacian(V, [[0, 1, 2]]))
     # angles 90, 45, 45: the edge opposite the right angle gets cot(90)/2 = 0
     expected = np.array([[-1.0, 0.5, 0.5], [0.5, -0.5, 0.0], [0.5, 0.0, -0.5]])
-    assert np.allclose(L, expected, atol=1e-15)
+    assert np.allclose(L, expected, rtol=0, atol=1e-15)  # 0 measured
 
 
 def test_regular_tetrahedron_weights():
     V, F = ddg.tetrahedron()
     w = ddg.cotan_weights(V, F)
-    assert np.allclose(w, 1 / np.sqrt(3))  # two 60-degree angles: (cot 60 + cot 60) / 2
-
-
-def _cotan_by_definition(V, F):
-    """Dense L_w by the textbook loop: every corner adds cot/2 to the edge opposite it."""
-    n = len(V)
-    L = np.zeros((n, n))
-    for f in F:
-        for c in range(3):
-            o, i, j = f[c], f[(c + 1) % 3], f[(c + 2) % 3]
-            a, b = V[i] - V[o], V[j] - V[o]
-            w = 0.5 * (a @ b) / np.linalg.norm(np.cross(a, b))
-            L[i, j] += w
-            L[j, i] += w
-            L[i, i] -= w
-            L[j, j] -= w
-    return L
+    assert np.allclose(w, 1 / np.sqrt(3), rtol=0, atol=2e-14)  # two 60-degree angles: (cot 60 + cot 60) / 2
 
 
 def test_cotan_assembly_on_awkward_connectivity():
@@ -59,12 +44,15 @@ def test_cotan_assembly_on_awkward_connectivity():
     with pytest.raises(ddg.MeshError, match=r"non-manifold edges .* \(1, 2\)"):
         ddg.cotan_laplacian(V, F)
     # ... the compiled assembly behind it handles it all the same
-    import scipy.sparse as sp
     indptr, indices, data = ddg._kernels.cotan_csr(F, ddg.corner_cotangents(V, F), len(V))
     L = sp.csr_matrix((data, indices, indptr), shape=(len(V), len(V)))  # vertex 8: a zero row
     L.has_sorted_indices = True
     assert L.has_sorted_indices and L.has_canonical_format
-    np.testing.assert_allclose(L.toarray(), _cotan_by_definition(V, F), atol=1e-13)
+    # against the NumPy twin of the assembly, with cotangents from the twin of the face kernel
+    dbl, _, dots, _ = _reference.face_kernel(V, F)
+    indptr, indices, data = _reference.cotan_csr(F, dots / dbl[:, None], len(V))
+    want = sp.csr_matrix((data, indices, indptr), shape=(len(V), len(V))).toarray()
+    np.testing.assert_allclose(L.toarray(), want, rtol=0, atol=2e-15)  # 0 measured
     assert L[8, 8] == 0 and L.indptr[9] - L.indptr[8] == 1
     # the pattern is structural: the right-angle zero and the isolated diagonal are stored
     assert L.nnz == len(V) + 2 * len({tuple(sorted(e)) for f in F for e in ((f[0], f[1]), (f[1], f[2]), (f[2], f[0]))})
@@ -76,7 +64,7 @@ def test_cotan_assembly_on_awkward_connectivity():
 def test_full_mass_of_one_triangle():
     V = np.array([[0.0, 0, 0], [2, 0, 0], [0, 1, 0]])
     M = _dense(ddg.mass_matrix(V, [[0, 1, 2]], "full"))
-    assert np.allclose(M, (1.0 / 12) * (np.ones((3, 3)) + np.eye(3)))
+    assert np.allclose(M, (1.0 / 12) * (np.ones((3, 3)) + np.eye(3)), rtol=0, atol=1e-15)  # 0 measured
 
 
 # --------------------------------------------------------------------------------------
@@ -87,19 +75,20 @@ def test_full_mass_of_one_triangle():
 def test_cotan_identities(name, V, F):
     L = ddg.cotan_laplacian(V, F)
     n = len(V)
-    assert np.abs(L @ np.ones(n)).max() < 1e-12
+    assert np.abs(L @ np.ones(n)).max() < 2e-13  # 1.8e-15 measured
     assert abs(L - L.T).max() < 1e-14
     assert L.has_sorted_indices
     G = ddg.gradient_operator(V, F)
     A = ddg.face_areas(V, F)
-    assert abs(L + G.T @ sp.diags(np.tile(A, 3)) @ G).max() < 1e-12 * max(1, abs(L).max())
-    assert abs(ddg.divergence_operator(V, F) @ G - L).max() < 1e-12 * max(1, abs(L).max())
+    # 5.2e-16 * max(1, |L|) measured, both
+    assert abs(L + G.T @ sp.diags(np.tile(A, 3)) @ G).max() < 1e-13 * max(1, abs(L).max())
+    assert abs(ddg.divergence_operator(V, F) @ G - L).max() < 1e-13 * max(1, abs(L).max())
     # the same matrix through a Topology, and from edge lengths alone
     assert abs(ddg.cotan_laplacian(V, ddg.Topology(F)) - L).max() == 0
-    assert abs(ddg.cotan_laplacian_intrinsic(ddg.face_edge_lengths(V, F), F) - L).max() < 1e-11
+    assert abs(ddg.cotan_laplacian_intrinsic(ddg.face_edge_lengths(V, F), F) - L).max() < 1e-12  # 8.0e-15 measured
     # the Dirichlet energy is the quadratic form
     f = np.sin(V @ [1.0, 2.0, 3.0])
-    assert ddg.dirichlet_energy(V, F, f) == pytest.approx(-0.5 * f @ (L @ f), rel=1e-12)
+    assert ddg.dirichlet_energy(V, F, f) == pytest.approx(-0.5 * f @ (L @ f), rel=5e-13, abs=0)  # 2.8e-15 measured
 
 
 @pytest.mark.parametrize("name, V, F, genus", closed_meshes()[:6], ids=lambda x: x if isinstance(x, str) else "")
@@ -107,8 +96,9 @@ def test_negative_semidefinite_with_one_zero_eigenvalue(name, V, F, genus):
     L = _dense(ddg.cotan_laplacian(V, F))
     w = np.linalg.eigvalsh(L)
     scale = np.abs(w).max()
-    assert w.max() < 1e-12 * scale
-    assert np.sum(np.abs(w) < 1e-10 * scale) == 1  # connected: only the constants
+    # the zero eigenvalue: at most 6.6e-16 * scale measured; the next one at least 6.7e-3 * scale
+    assert w.max() < 1e-13 * scale
+    assert np.sum(np.abs(w) < 1e-13 * scale) == 1  # connected: only the constants
 
 
 def test_one_zero_eigenvalue_per_component():
@@ -117,7 +107,7 @@ def test_one_zero_eigenvalue_per_component():
     V = np.vstack([V1, V2 + 3])
     F = np.vstack([F1, F2 + len(V1)])
     w = np.linalg.eigvalsh(_dense(ddg.cotan_laplacian(V, F)))
-    assert np.sum(np.abs(w) < 1e-10) == 2
+    assert np.sum(np.abs(w) < 2e-13) == 2  # the zeros: 1.8e-16, 1.8e-15 measured; the next 0.56
 
 
 @pytest.mark.parametrize("kind", ["regular", "jittered", "delaunay"])
@@ -127,24 +117,24 @@ def test_linear_precision_of_cotan_on_planar_meshes(kind):
     inner = ~t.is_boundary_vertex
     L = ddg.cotan_laplacian(V, F)
     u = 0.3 + 1.7 * V[:, 0] - 0.4 * V[:, 1]
-    assert np.abs((L @ u)[inner]).max() < 1e-12
-    assert np.abs((L @ V)[inner]).max() < 1e-12  # planar: the mean curvature vector vanishes
+    assert np.abs((L @ u)[inner]).max() < 5e-13  # 2.2e-15 measured
+    assert np.abs((L @ V)[inner]).max() < 5e-13  # planar: the mean curvature vector vanishes (3.4e-15)
     # the uniform Laplacian fails on irregular meshes
     U = ddg.uniform_laplacian(F)
     err = np.abs((U @ u)[inner]).max()
     if kind == "regular":
-        assert err < 1e-12
+        assert err < 5e-14  # 3.1e-16 measured
     else:
-        assert err > 1e-3
+        assert err > 2e-2  # 6.0e-2 (jittered), 0.15 (delaunay) measured
 
 
 def test_uniform_laplacian_conventions():
     V, F = ddg.torus(1, 0.4, 8, 6, diagonal="random", seed=4)
     t = ddg.Topology(F)
     U = ddg.uniform_laplacian(F)
-    assert np.allclose(U.diagonal(), -1) and np.allclose(U @ np.ones(len(V)), 0)
+    assert np.allclose(U.diagonal(), -1, rtol=0, atol=1e-15) and np.allclose(U @ np.ones(len(V)), 0, rtol=0, atol=5e-14)
     A = ddg.uniform_laplacian(F, normalized=False)
-    assert abs(A - A.T).max() == 0 and np.allclose(A.diagonal(), -t.valence)
+    assert abs(A - A.T).max() == 0 and np.array_equal(A.diagonal(), -t.valence)
     assert abs(U - sp.diags(1.0 / t.valence) @ A).max() < 1e-15
 
 
@@ -154,10 +144,11 @@ def test_mass_matrices_sum_to_the_area_and_scale_with_s_squared():
     area = ddg.surface_area(V, F)
     for kind in ("barycentric", "voronoi", "mixed", "full"):
         M = ddg.mass_matrix(V, F, kind)
-        assert M.sum() == pytest.approx(area, rel=1e-13)
-        assert abs(ddg.mass_matrix(2.5 * V, F, kind) - 6.25 * M).max() < 1e-13
+        assert M.sum() == pytest.approx(area, rel=2e-14, abs=0)  # 1.7e-16 measured
+        assert abs(ddg.mass_matrix(2.5 * V, F, kind) - 6.25 * M).max() < 5e-14  # 4.4e-16 measured
     Mf = ddg.mass_matrix(V, F, "full")
-    assert np.allclose(np.asarray(Mf.sum(axis=1)).ravel(), ddg.vertex_areas(V, F, "barycentric"))
+    assert np.allclose(np.asarray(Mf.sum(axis=1)).ravel(), ddg.vertex_areas(V, F, "barycentric"),
+                       rtol=0, atol=2e-15)  # 1.4e-17 measured
     assert np.linalg.eigvalsh(_dense(Mf)).min() > 0
     assert abs(Mf - Mf.T).max() == 0
 
@@ -167,10 +158,10 @@ def test_scale_and_rigid_motion_invariance(rng):
     L = ddg.cotan_laplacian(V, F)
     Q = random_rotation(rng)
     for W in (3.0 * V, 1e-5 * V, V @ Q.T + [1, 2, 3]):
-        assert abs(ddg.cotan_laplacian(W, F) - L).max() < 1e-12
+        assert abs(ddg.cotan_laplacian(W, F) - L).max() < 5e-13  # 5.3e-15 measured
     # pointwise operator scales like 1/s^2
     f = V[:, 2]
-    assert np.allclose(ddg.laplace_beltrami(2 * V, F, f), ddg.laplace_beltrami(V, F, f) / 4)
+    assert np.allclose(ddg.laplace_beltrami(2 * V, F, f), ddg.laplace_beltrami(V, F, f) / 4, rtol=0, atol=1e-15)  # 0 measured
 
 
 def test_permutation_equivariance(rng):
@@ -202,7 +193,7 @@ def test_general_weights_and_distance_weights():
     assert abs(ddg.laplacian_from_weights(t, w) - ddg.cotan_laplacian(V, t)).max() < 1e-15
     d = ddg.distance_weights(V, t)
     ell = ddg.edge_lengths(V, t)
-    assert np.allclose(d, 1 / ell**2)
+    assert np.allclose(d, 1 / ell**2, rtol=5e-14, atol=0)  # 2.7e-16 measured
     with pytest.raises(ValueError, match="shape"):
         ddg.laplacian_from_weights(t, w[:-1])
 
@@ -212,11 +203,11 @@ def test_mean_value_weights():
     W = ddg.mean_value_weights(V, F)
     assert (W.data > 0).all() and W.diagonal().max() == 0
     Wt = ddg.averaging_operator(W)
-    assert np.allclose(np.asarray(Wt.sum(axis=1)).ravel(), 1)
+    assert np.allclose(np.asarray(Wt.sum(axis=1)).ravel(), 1, rtol=0, atol=5e-14)  # 2.2e-16 measured
     # mean-value coordinates reproduce linear functions at interior vertices (Floater)
     inner = ~ddg.Topology(F).is_boundary_vertex
-    assert np.abs((Wt @ V - V)[inner]).max() < 1e-12
-    assert abs(W - W.T).max() > 1e-3  # not symmetric
+    assert np.abs((Wt @ V - V)[inner]).max() < 5e-14  # 2.2e-16 measured
+    assert abs(W - W.T).max() > 50  # not symmetric: 141 measured
 
 
 def test_averaging_and_smoothing():
@@ -237,11 +228,12 @@ def test_crouzeix_raviart():
     L, M = ddg.crouzeix_raviart_laplacian(V, F)
     t = ddg.Topology(F)
     assert L.shape == (t.n_edges, t.n_edges)
-    assert np.abs(L @ np.ones(t.n_edges)).max() < 1e-12 and abs(L - L.T).max() < 1e-14
-    assert M.sum() == pytest.approx(ddg.surface_area(V, F))
+    assert np.abs(L @ np.ones(t.n_edges)).max() < 1e-13 and abs(L - L.T).max() < 1e-14  # 8.9e-16, 0 measured
+    assert M.sum() == pytest.approx(ddg.surface_area(V, F), rel=1e-14, abs=0)  # 0 measured
     w = spla.eigsh(-L.tocsc(), k=4, M=M.tocsc(), sigma=-1e-2, which="LM")[0]
-    assert np.sort(w)[0] == pytest.approx(0, abs=1e-9)
-    assert np.allclose(np.sort(w)[1:], 2, rtol=0.05)  # the l = 1 eigenvalue of the sphere
+    assert np.sort(w)[0] == pytest.approx(0, abs=2e-13)  # 1.0e-15 measured
+    # the l = 1 eigenvalue of the sphere, 2; O(h^2) on icosphere(2): 2.3e-2 relative measured
+    assert np.allclose(np.sort(w)[1:], 2, rtol=5e-2, atol=0)
     # linear precision on a planar mesh: a linear function sampled at edge midpoints
     Vg, Fg = ddg.grid(5, 5, "jittered", seed=3)
     tg = ddg.Topology(Fg)
@@ -249,7 +241,7 @@ def test_crouzeix_raviart():
     mid = Vg[tg.edges].mean(axis=1)
     u = 2 * mid[:, 0] - mid[:, 1]
     inner = ~tg.is_boundary_edge
-    assert np.abs((Lg @ u)[inner]).max() < 1e-12
+    assert np.abs((Lg @ u)[inner]).max() < 5e-13  # 2.7e-15 measured
 
 
 # --------------------------------------------------------------------------------------
@@ -272,12 +264,13 @@ def test_agreement_with_libigl_operators(which):
     import igl
 
     for name, V, F in _meshes_for_igl(which):
+        # relative to the largest entry; at most 5.7e-15, 6.3e-16, 4.6e-16 measured
         rel = lambda a, b: abs(a - b).max() / abs(b).max()  # noqa: E731
         assert rel(ddg.cotan_laplacian(V, F), igl.cotmatrix(V, F)) < 1e-12, name
-        assert rel(ddg.gradient_operator(V, F), igl.grad(V, F)) < 1e-12, name
+        assert rel(ddg.gradient_operator(V, F), igl.grad(V, F)) < 1e-13, name
         for kind, t in (("barycentric", igl.MASSMATRIX_TYPE_BARYCENTRIC),
                         ("mixed", igl.MASSMATRIX_TYPE_VORONOI), ("full", igl.MASSMATRIX_TYPE_FULL)):
-            assert rel(ddg.mass_matrix(V, F, kind), igl.massmatrix(V, F, t)) < 1e-12, (name, kind)
+            assert rel(ddg.mass_matrix(V, F, kind), igl.massmatrix(V, F, t)) < 5e-14, (name, kind)
 
 
 # --------------------------------------------------------------------------------------
@@ -294,7 +287,7 @@ def test_pointwise_laplacian_on_the_uv_sphere_is_second_order():
     for n in (16, 32, 64):
         V, F = ddg.uv_sphere(n, 2 * n)
         errs.append(np.abs(ddg.laplace_beltrami(V, F, V[:, 2]) + 2 * V[:, 2]).max())  # Y_1: -l(l+1) = -2
-    assert np.all(np.abs(_orders(errs) - 2) < 0.15), _orders(errs)
+    assert np.all(np.abs(_orders(errs) - 2) < 0.1), _orders(errs)  # 1.969, 1.985 measured
 
 
 def test_pointwise_laplacian_on_the_icosphere_first_order_or_none():
@@ -308,9 +301,10 @@ def test_pointwise_laplacian_on_the_icosphere_first_order_or_none():
         e_z.append(np.abs(ddg.laplace_beltrami(V, F, z) + 2 * z).max())
         e_xy.append(np.abs(ddg.laplace_beltrami(V, F, x * y) + 6 * x * y).max())
         e_bz.append(np.abs(ddg.laplace_beltrami(V, F, z, mass="barycentric") + 2 * z).max())
-    assert np.all(np.abs(_orders(e_z)[1:] - 1) < 0.05), _orders(e_z)
-    assert np.all(np.abs(_orders(e_xy)[1:]) < 0.05), _orders(e_xy)
-    assert np.all(np.abs(_orders(e_bz)[1:]) < 0.05), _orders(e_bz)
+    # measured |order - nominal| at most 4.2e-3, 1.5e-2, 5.4e-3
+    assert np.all(np.abs(_orders(e_z)[1:] - 1) < 1e-2), _orders(e_z)
+    assert np.all(np.abs(_orders(e_xy)[1:]) < 5e-2), _orders(e_xy)
+    assert np.all(np.abs(_orders(e_bz)[1:]) < 1e-2), _orders(e_bz)
     assert e_xy[-1] > 0.05 and e_bz[-1] > 0.2
 
 
@@ -320,17 +314,20 @@ def _torus_laplacian_of_z(V, R, r):
     return -np.sin(th) * (R + 2 * r * np.cos(th)) / (r * (R + r * np.cos(th)))
 
 
-@pytest.mark.parametrize("diagonal, mass, order", [
-    ("regular", "mixed", 2), ("regular", "barycentric", 2),
-    ("alternating", "mixed", 1), ("alternating", "barycentric", 0),
+# tol: about 2-3 times the measured |order - nominal| of the last refinement
+@pytest.mark.parametrize("diagonal, mass, order, tol", [
+    ("regular", "mixed", 2, 0.1),        # 1.968 measured
+    ("regular", "barycentric", 2, 5e-3),  # 1.9976
+    ("alternating", "mixed", 1, 5e-2),    # 1.020
+    ("alternating", "barycentric", 0, 5e-3),  # -0.0027
 ])
-def test_pointwise_laplacian_on_the_torus(diagonal, mass, order):
+def test_pointwise_laplacian_on_the_torus(diagonal, mass, order, tol):
     R, r = 1.0, 0.4
     errs = []
     for n in (16, 32, 64):
         V, F = ddg.torus(R, r, 2 * n, n, diagonal=diagonal)
         errs.append(np.abs(ddg.laplace_beltrami(V, F, V[:, 2], mass=mass) - _torus_laplacian_of_z(V, R, r)).max())
-    assert np.abs(_orders(errs)[-1] - order) < 0.1, _orders(errs)
+    assert np.abs(_orders(errs)[-1] - order) < tol, _orders(errs)
 
 
 def test_sphere_eigenvalues_converge_at_second_order():
@@ -341,13 +338,14 @@ def test_sphere_eigenvalues_converge_at_second_order():
         w = np.sort(spla.eigsh(-L.tocsc(), k=16, M=M.tocsc(), sigma=-1e-3, which="LM")[0])
         lam.append(w)
     lam = np.array(lam)
-    assert np.allclose(lam[:, 0], 0, atol=1e-8)
-    for l, idx in ((1, 1), (2, 4), (3, 9)):
-        # eigenvalue l(l+1) with multiplicity 2l + 1
+    assert np.allclose(lam[:, 0], 0, rtol=0, atol=1e-12)  # 8.9e-15 measured
+    # eigenvalue l(l+1) with multiplicity 2l + 1; O(h^2) on icosphere(4), relative errors
+    # 2.8e-8, 1.4e-3, 4.1e-3 measured
+    for l, idx, tol in ((1, 1, 1e-7), (2, 4, 5e-3), (3, 9, 1e-2)):
         block = lam[-1, idx:idx + 2 * l + 1]
-        assert np.allclose(block, l * (l + 1), rtol=0.02), (l, block)
+        assert np.allclose(block, l * (l + 1), rtol=tol, atol=0), (l, block)
     err2 = np.abs(lam[:, 4] - 6)
-    assert np.all(np.abs(_orders(err2) - 2) < 0.1), _orders(err2)
+    assert np.all(np.abs(_orders(err2) - 2) < 0.05), _orders(err2)  # 1.983, 1.996 measured
 
 
 def test_harmonic_function_with_dirichlet_data_second_order():
@@ -360,15 +358,15 @@ def test_harmonic_function_with_dirichlet_data_second_order():
         u = ddg.solve_poisson(V, t, np.zeros(len(V)), dirichlet=(bd, u_exact[bd]))
         errs.append(np.abs(u - u_exact).max())
     # a quadratic harmonic function is reproduced exactly on a regular grid
-    assert max(errs) < 1e-12
+    assert max(errs) < 2e-13  # 1.1e-15 measured
 
 
 def test_poisson_on_the_sphere_with_zero_mean():
     V, F = ddg.icosphere(4)
     z = V[:, 2]
     u = ddg.solve_poisson(V, F, -2 * z)  # Delta u = -2 z has the solution u = z
-    assert np.abs(u - z).max() < 5e-3
-    assert abs(ddg.vertex_areas(V, F) @ u) < 1e-12
+    assert np.abs(u - z).max() < 1e-4  # O(h^2) on icosphere(4): 4.2e-5 measured
+    assert abs(ddg.vertex_areas(V, F) @ u) < 1e-14  # 9.5e-17 measured
 
 
 # --------------------------------------------------------------------------------------
@@ -383,11 +381,12 @@ def test_implicit_diffusion_reuses_one_operator(solver):
     heat = ddg.ImplicitDiffusion(V, F, t, mass="mixed", solver=solver)
     u = heat.step(z, steps=10)
     # Y_1 decays like (1 + 2t)^-k under backward Euler with the discrete eigenvalue ~2
-    assert np.allclose(u, z / (1 + 2 * t) ** 10, rtol=0.02, atol=2e-3)
+    # the discrete eigenvalue is 2 up to O(h^2): 1.4e-4 measured (both solvers)
+    assert np.allclose(u, z / (1 + 2 * t) ** 10, rtol=0, atol=5e-4)
     if solver == "cg":
         assert len(heat.iterations) == 10 and max(heat.iterations) < 100
     mass0 = ddg.vertex_areas(V, F) @ (z + 1)
-    assert ddg.vertex_areas(V, F) @ heat.step(z + 1, 5) == pytest.approx(mass0, rel=1e-8)
+    assert ddg.vertex_areas(V, F) @ heat.step(z + 1, 5) == pytest.approx(mass0, rel=5e-14, abs=0)  # 3.3e-16 measured
 
 
 def test_implicit_diffusion_is_stable_where_explicit_euler_blows_up():
@@ -456,10 +455,10 @@ def test_poisson_error_paths():
     rng = np.random.default_rng(0)
     noise = 1e-16 * rng.normal(size=len(V))
     u = ddg.solve_poisson(V, F, noise, project=True)
-    assert np.abs(u).max() < 1e-14
+    assert np.abs(u).max() < 2e-15  # 1.5e-17 measured
     z = V[:, 2]
     u = ddg.solve_poisson(V, F, -2 * z + 0.3, project=True)  # the constant 0.3 is removed
-    assert np.allclose(u, ddg.solve_poisson(V, F, -2 * z), atol=1e-12)
+    assert np.allclose(u, ddg.solve_poisson(V, F, -2 * z), rtol=0, atol=5e-14)  # 3.3e-16 measured
     Vg, Fg = ddg.grid(4, 4)
     with pytest.raises(ValueError, match="give Dirichlet values"):
         ddg.solve_poisson(Vg, Fg, np.zeros(len(Vg)))
@@ -479,20 +478,23 @@ def test_gradient_and_interpolation_helpers():
     V, F = ddg.grid(4, 4, "jittered", seed=2)
     u = 2 * V[:, 0] - 3 * V[:, 1] + 1
     g = ddg.face_gradient(V, F, u)
-    assert np.allclose(g, [2, -3, 0])
-    assert np.allclose(ddg.vertex_gradient(V, F, u), [2, -3, 0])
+    # at most 1.8e-15 measured in this test
+    assert np.allclose(g, [2, -3, 0], rtol=0, atol=2e-13)
+    assert np.allclose(ddg.vertex_gradient(V, F, u), [2, -3, 0], rtol=0, atol=1e-13)
     G = ddg.gradient_operator(V, F)
-    assert np.allclose((G @ u).reshape(3, -1).T, g)
+    assert np.allclose((G @ u).reshape(3, -1).T, g, rtol=0, atol=2e-13)
     B = ddg.hat_function_gradients(V, F)
-    assert np.allclose(B.sum(axis=1), 0)
+    assert np.allclose(B.sum(axis=1), 0, rtol=0, atol=1e-13)
     t = ddg.Topology(F)
     e = t.edges
-    assert np.allclose(ddg.edge_gradient(V, F, u), (u[e[:, 1]] - u[e[:, 0]]) / ddg.edge_lengths(V, F))
+    assert np.allclose(ddg.edge_gradient(V, F, u), (u[e[:, 1]] - u[e[:, 0]]) / ddg.edge_lengths(V, F),
+                       rtol=0, atol=2e-15)  # 0 measured
     rng = np.random.default_rng(0)
     faces = rng.integers(0, len(F), 20)
     lam = rng.dirichlet([1, 1, 1], 20)
     P = np.einsum("kc,kci->ki", lam, V[F[faces]])
-    assert np.allclose(ddg.barycentric_coordinates(V, F, faces, P), lam)
-    assert np.allclose(ddg.interpolate(F, u, faces, lam), 2 * P[:, 0] - 3 * P[:, 1] + 1)
+    assert np.allclose(ddg.barycentric_coordinates(V, F, faces, P), lam, rtol=0, atol=1e-13)  # 6.9e-16 measured
+    assert np.allclose(ddg.interpolate(F, u, faces, lam), 2 * P[:, 0] - 3 * P[:, 1] + 1,
+                       rtol=0, atol=5e-14)  # 4.4e-16 measured
     with pytest.raises(ValueError, match="shape"):
         ddg.face_gradient(V, F, u[:-1])
