@@ -239,12 +239,12 @@ def test_expression_with_a_foreign_symbol_is_rejected_by_name():
     report = check("criss-cross-lambda", _h**2 + 0 * sp.Symbol("n") + sp.Symbol("x"),
                    verbose=False)
     assert report.status == "failed"
-    assert all("contains x" in msg for _, ok, msg in report.results)
+    assert all("uses the symbol 'x'" in msg for _, ok, msg in report.results)
 
 
 def test_unrecognised_wrong_answer_still_says_what_differs():
     report = check("polygon-hausdorff", 1 - sp.cos(sp.pi / _n) + 1 / _n**3, verbose=False)
     assert report.status == "failed"
-    assert all("correct value" in msg or "measured d_H" in msg for _, ok, msg in report.results
+    assert all("exact value" in msg or "measured d_H" in msg for _, ok, msg in report.results
                if not ok)
     assert not any("Your answer is" in msg for _, _, msg in report.results)

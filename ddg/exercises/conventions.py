@@ -42,6 +42,7 @@ from ..shapes import (
     torus,
 )
 from . import exercise
+from ._derivation import formula, recognise
 from ._calls import call_on_copies
 
 __all__: list[str] = []
@@ -391,32 +392,9 @@ def _(fn):
 # --------------------------------------------------------------------------------------
 
 def _derived(answer, names):
-    """The reader's derived quantity as a function of ``len(names)`` numbers.
-
-    ``answer`` is a function or a sympy expression. An expression's free symbols must be
-    among ``names`` (each an argument, spelled as in the exercise box, or a tuple of
-    accepted spellings); an expression in a single symbol is accepted whatever its name
-    when the quantity has a single argument.
-    """
-    if callable(answer) and not type(answer).__module__.startswith("sympy"):
-        return answer
-    import sympy as sp
-
-    expr = sp.sympify(answer)
-    spellings = [n if isinstance(n, tuple) else (n,) for n in names]
-    free = sorted(expr.free_symbols, key=str)
-    if len(spellings) == 1 and len(free) == 1:
-        args = free
-    else:
-        by_name = {s.name: s for s in free}
-        unknown = [s.name for s in free if not any(s.name in sp_ for sp_ in spellings)]
-        if unknown:
-            raise AssertionError(f"your expression uses the symbol(s) {unknown}; write it in "
-                                 f"{', '.join(s[0] for s in spellings)}.")
-        args = [next((by_name[n] for n in sp_ if n in by_name), sp.Dummy(sp_[0]))
-                for sp_ in spellings]
-    f = sp.lambdify(args, expr, modules="numpy")
-    return lambda *x: f(*x)
+    """The reader's derived quantity as a function of ``len(names)`` numbers (see
+    :func:`~ddg.exercises._derivation.formula`; each name may be a tuple of spellings)."""
+    return formula(answer, names)
 
 
 def _value(fn, args, what):
@@ -443,34 +421,13 @@ def _fmt_args(args):
     return "(" + ", ".join(str(one(a)) for a in args) + ")"
 
 
-def _match(got, want, rtol, atol):
-    got, want = np.asarray(got, float), np.asarray(want, float)
-    return bool(np.all(np.abs(got - want) <= atol + rtol * np.abs(want)))
-
-
 def _compare_derived(fn, inputs, truth, wrong, what, rtol=1e-9, atol=1e-12):
-    """Compare the reader's ``fn`` with ``truth`` on the argument tuples ``inputs``.
-
-    On a mismatch, each ``(wrong_fn, explanation)`` of ``wrong`` that reproduces the reader's
-    values is named in the message: the explanation says which step of the derivation went
-    wrong.
-    """
+    """Compare the reader's ``fn`` with ``truth`` on the argument tuples ``inputs``; name the
+    step of the derivation when the values are those of a ``(wrong_fn, explanation)``."""
     got = [_value(fn, a, what) for a in inputs]
     want = [float(truth(*a)) for a in inputs]
-    if _match(got, want, rtol, atol):
-        return
-    k = int(np.argmax(np.abs(np.subtract(got, want)) - rtol * np.abs(want)))
-    where = (f"{what}: at {_fmt_args(inputs[k])} your answer gives {got[k]:.10g}, expected "
-             f"{want[k]:.10g}.")
-    for wrong_fn, explanation in wrong:
-        with np.errstate(all="ignore"):
-            try:
-                values = [float(wrong_fn(*a)) for a in inputs]
-            except (ValueError, ZeroDivisionError, OverflowError):
-                continue
-        if _match(got, values, 1e-7, 1e-12):
-            raise AssertionError(f"{where} {explanation}")
-    raise AssertionError(where)
+    wrongs = [(lambda g=g: [float(g(*a)) for a in inputs], why) for g, why in wrong]
+    recognise(got, want, wrongs, what, rtol=rtol, atol=atol, where=lambda k: _fmt_args(inputs[k]))
 
 
 # --------------------------------------------------------------------------------------

@@ -44,7 +44,8 @@ from ..shapes import (
     torus,
 )
 from ..surfaces import ExactCylinder, ExactSphere, ExactTorus
-from . import _is_sympy, exercise
+from . import exercise
+from ._derivation import formula, recognise, wrong_step
 from .normals import _call, _close
 
 __all__: list[str] = []
@@ -243,36 +244,13 @@ def _(fn):
 # --------------------------------------------------------------------------------------
 
 def _numeric(answer, names):
-    """The reader's answer as a function of float arguments called ``names``.
+    """The reader's answer as a function of float arguments called ``names``, one float out.
 
-    A callable is called with floats (one value per argument); a sympy expression may only
-    contain symbols with these names (any assumptions) and is evaluated by substitution.
+    Read by :func:`~ddg.exercises._derivation.formula`; a sympy expression is evaluated in
+    17-digit arithmetic (the limits below cancel in floating point).
     """
-    if _is_sympy(answer):
-        import sympy as sp
-
-        if isinstance(answer, sp.Lambda):
-            expr = answer(*[sp.Symbol(n) for n in names])
-        elif isinstance(answer, sp.Expr):
-            expr = answer
-        else:
-            raise AssertionError(f"expected a sympy expression in {', '.join(names)}, got a "
-                                 f"{type(answer).__name__}.")
-        extra = sorted(s.name for s in expr.free_symbols if s.name not in names)
-        if extra:
-            raise AssertionError(f"your expression contains {', '.join(extra)}; it may depend "
-                                 f"only on {', '.join(names)}.")
-
-        def f(*x):
-            sub = {s: x[names.index(s.name)] for s in expr.free_symbols}
-            val = complex(sp.N(expr.subs(sub), 17))
-            if abs(val.imag) > 1e-12 * max(1.0, abs(val.real)):
-                raise AssertionError(f"your expression is not real at {names} = {x}.")
-            return _finite(val.real, names, x)
-        return f
-    if not callable(answer):
-        raise AssertionError("expected a function or a sympy expression.")
-    return lambda *x: _finite(_scalar(answer, *x), names, x)
+    f = formula(answer, names, precise=True)
+    return lambda *x: _finite(_scalar(f, *x), names, x)
 
 
 def _finite(val, names, x):
@@ -281,27 +259,20 @@ def _finite(val, names, x):
     return float(val)
 
 
-def _diagnose(f, samples, wrong, what):
-    """A message for a wrong answer: names the step if ``f`` equals a known wrong result.
+def _wrongs(samples, wrong):
+    return [(lambda g=g: [g(*x) for x in samples], why) for g, why in wrong]
 
-    ``wrong`` is a list of ``(function, explanation)``; ``f`` "equals" one when it agrees
-    with it (relative 1e-8) on every sample.
-    """
-    got = np.array([f(*x) for x in samples])
-    for g, why in wrong:
-        ref = np.array([g(*x) for x in samples], float)
-        if np.allclose(got, ref, rtol=1e-8, atol=1e-14):
-            return f"{what} Your answer is {why}"
-    return what
+
+def _diagnose(f, samples, wrong, what):
+    """``what``, and the step that went wrong if ``f`` equals a known wrong result on ``samples``."""
+    why = wrong_step([f(*x) for x in samples], _wrongs(samples, wrong), rtol=1e-8, atol=1e-14)
+    return f"{what} Your answer is {why}" if why else what
 
 
 def _compare(f, samples, truth, wrong, label, rtol=1e-9):
-    for x in samples:
-        got, want = f(*x), truth(*x)
-        if not abs(got - want) <= rtol * abs(want) + 1e-15:
-            what = (f"at {label} = {', '.join(f'{v:.6g}' for v in x)} your answer is "
-                    f"{got:.10g}, the correct value is {want:.10g}.")
-            raise AssertionError(_diagnose(f, samples, wrong, what))
+    recognise([f(*x) for x in samples], [truth(*x) for x in samples], _wrongs(samples, wrong),
+              "Your answer", rtol=rtol, atol=1e-15,
+              where=lambda k: f"{label} = {', '.join(f'{v:.6g}' for v in samples[k])}")
 
 
 # --------------------------------------------------------------------------------------

@@ -49,6 +49,7 @@ from ..shapes import (
     torus,
 )
 from . import exercise
+from ._derivation import formula, recognise
 from .normals import _call, _close, _height_field, _hinge, _noisy_sphere, cube
 
 __all__: list[str] = []
@@ -339,23 +340,8 @@ def _(fn):
 # derivation exercises: the reader enters a derived formula (function or sympy expression)
 # --------------------------------------------------------------------------------------
 
-def _as_function(answer, names):
-    """The reader's answer as a function of the named arguments (sympy is lambdified)."""
-    if callable(answer):
-        return answer
-    import sympy as sp
-
-    free = {s.name: s for s in answer.free_symbols}
-    extra = sorted(set(free) - set(names))
-    if extra:
-        raise AssertionError(f"your expression uses the symbols {extra}; it may use only "
-                             f"{list(names)}.")
-    f = sp.lambdify([free.get(n, sp.Symbol(n)) for n in names], answer, modules="numpy")
-    return lambda *x: f(*x) + 0.0 * x[0]          # a constant expression still broadcasts
-
-
 def _values(answer, names, *args):
-    out = np.asarray(_as_function(answer, names)(*args), dtype=float)
+    out = np.asarray(formula(answer, names)(*args), dtype=float)
     if out.shape != np.shape(args[0]):
         out = np.broadcast_to(out, np.shape(args[0])) if out.ndim == 0 else out
     if out.shape != np.shape(args[0]):
@@ -368,13 +354,7 @@ def _values(answer, names, *args):
 
 def _diagnose(got, want, wrong_forms):
     """AssertionError naming the step when ``got`` matches a typical wrong formula."""
-    if np.allclose(got, want, rtol=1e-10, atol=1e-10):
-        return
-    for form, step in wrong_forms:
-        if np.allclose(got, form, rtol=1e-10, atol=1e-10):
-            raise AssertionError(step)
-    k = int(np.argmax(np.abs(got - want)))
-    raise AssertionError(f"your formula gives {got[k]:.6g} where the total is {want[k]:.6g}.")
+    recognise(got, want, wrong_forms, "your formula", rtol=1e-10, atol=1e-10)
 
 
 # gauss-bonnet-sum ---------------------------------------------------------------------

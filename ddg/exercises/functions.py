@@ -41,6 +41,7 @@ from ..functions import barycentric_coordinates, face_gradient, hat_function_gra
 from ..laplacians import cotan_laplacian
 from ..shapes import grid, torus
 from . import exercise
+from ._derivation import recognise
 from ._calls import call_on_copies
 from ._samples import height_field as _hf
 from ._samples import noisy_sphere as _noisy_sphere
@@ -411,21 +412,10 @@ def _(fn):
 # --------------------------------------------------------------------------------------
 
 def _recognise(got, want, wrongs, what, tol=1e-10):
-    """Raise ``AssertionError`` unless ``got == want`` (relative to the largest entry of
-    ``want``); when ``got`` matches one of the ``(values, message)`` wrongs, say which."""
-    got, want = np.asarray(got, dtype=float), np.asarray(want, dtype=float)
-    scale = max(float(np.abs(want).max()), 1e-300)
-    if np.abs(got - want).max() <= tol * scale:
-        return
-    for values, message in wrongs:
-        values = np.asarray(values, dtype=float)
-        if (values.shape == got.shape and np.isfinite(values).all()
-                and np.abs(got - values).max() <= 1e-9 * max(float(np.abs(values).max()), 1e-300)):
-            raise AssertionError(f"{what}: {message}")
-    if got.ndim == 0:
-        raise AssertionError(f"{what}: you give {float(got):.10g}, expected {float(want):.10g} "
-                             f"(relative error {abs(float(got - want)) / scale:.1e}).")
-    _close(got, want, tol, what, relative=True)
+    """:func:`~ddg.exercises._derivation.recognise` with the tolerance relative to the largest
+    entry of ``want`` (the entries of a gradient or a mass matrix share one scale)."""
+    scale = max(float(np.abs(np.asarray(want, dtype=float)).max()), 1e-300)
+    recognise(got, want, wrongs, what, rtol=0.0, atol=tol * scale)
 
 
 # --------------------------------------------------------------------------------------

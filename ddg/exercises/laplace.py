@@ -49,6 +49,7 @@ from ..laplacians import (
 )
 from ..shapes import genus_surface, grid, icosphere, torus
 from . import exercise
+from ._derivation import formula, recognise
 from ._calls import call_on_copies
 from ._samples import height_field as _hf
 from ._samples import noisy_sphere as _noisy_sphere
@@ -352,64 +353,6 @@ def _height_field(seed=0, n=8, amplitude=0.3):
 # derivation exercises: the answer is a formula (a function or a sympy expression)
 # --------------------------------------------------------------------------------------
 
-def _formula(answer, names):
-    """The reader's formula as a NumPy function of the arguments ``names`` (in this order).
-
-    ``answer`` is a sympy expression in symbols with these names, or a function of them
-    that builds a sympy expression (called with symbols) or computes with NumPy (called with
-    arrays). Symbols are matched by name; underscores are ignored (``f_x`` = ``fx``).
-    """
-    import sympy
-
-    from . import _is_sympy
-
-    key = {n.replace("_", ""): n for n in names}
-    if _is_sympy(answer):
-        expr = answer
-    else:
-        try:
-            expr = answer(*sympy.symbols(list(names), real=True))
-        except NotImplementedError:
-            raise
-        except Exception:  # noqa: BLE001 -- NumPy code called with symbols: use it numerically
-            expr = None
-        if expr is None or not _is_sympy(expr) or isinstance(expr, sympy.Basic) and expr.is_number:
-            return lambda *args: np.broadcast_to(np.asarray(answer(*args), dtype=float),
-                                                 np.broadcast(*args).shape)
-    expr = sympy.sympify(expr)
-    if not isinstance(expr, sympy.Expr):
-        raise AssertionError(f"expected one scalar expression, got a {type(expr).__name__}.")
-    by_name = {}
-    for s in expr.free_symbols:
-        k = s.name.replace("_", "")
-        if k not in key:
-            raise AssertionError(f"your expression contains the symbol {s.name!r}; it may only "
-                                 f"use {', '.join(names)}.")
-        by_name[key[k]] = s
-    args = [by_name.get(n, sympy.Symbol(n)) for n in names]
-    f = sympy.lambdify(args, expr, "numpy")
-    return lambda *a: np.broadcast_to(np.asarray(f(*a), dtype=float), np.broadcast(*a).shape).copy()
-
-
-def _compare(got, want, candidates, what, tol=1e-9):
-    """Raise AssertionError unless ``got`` ≈ ``want``; name the mistake when ``got`` matches
-    one of the ``candidates`` ``[(values, message), ...]``."""
-    got = np.asarray(got, dtype=float)
-    want = np.asarray(want, dtype=float)
-    if got.shape != want.shape:
-        raise AssertionError(f"{what}: expected {want.shape} values, got {got.shape}.")
-    scale = 1.0 + np.abs(want)
-    if np.all(np.abs(got - want) <= tol * scale):
-        return
-    for values, message in candidates:
-        values = np.asarray(values, dtype=float)
-        if np.all(np.isfinite(got)) and np.all(np.abs(got - values) <= tol * (1.0 + np.abs(values))):
-            raise AssertionError(f"{what}: {message}")
-    k = int(np.argmax(np.where(np.isfinite(got), np.abs(got - want) / scale, np.inf)))
-    raise AssertionError(f"{what}: at sample {k} your formula gives {got.flat[k]:.6g}, "
-                         f"the exact value is {want.flat[k]:.6g}.")
-
-
 def _cot(x):
     return np.cos(x) / np.sin(x)
 
@@ -451,8 +394,8 @@ def _(answer):
     rng = np.random.default_rng(11)
     a = rng.uniform(0.05, np.pi - 0.1, 200)
     b = rng.uniform(0.02, 1.0, 200) * (np.pi - a)
-    got = _formula(answer, ("alpha", "beta"))(a, b)
-    _compare(got, 0.5 * (_cot(a) + _cot(b)), _weight_candidates(a, b), "the edge weight")
+    got = formula(answer, ("alpha", "beta"))(a, b)
+    recognise(got, 0.5 * (_cot(a) + _cot(b)), _weight_candidates(a, b), "the edge weight", atol=1e-9)
 
 
 @ex.add("special edges: the diagonal of a square (two right angles) has weight 0, an edge of "
@@ -460,9 +403,9 @@ def _(answer):
         hint="cot 90° = 0, cot 60° = 1/√3, cot 45° = 1.")
 def _(answer):
     a = np.array([np.pi / 2, np.pi / 3, np.pi / 4])
-    got = _formula(answer, ("alpha", "beta"))(a, a)
-    _compare(got, [0.0, 1 / np.sqrt(3), 1.0], _weight_candidates(a, a),
-             "the weights of (90°, 90°), (60°, 60°), (45°, 45°)", tol=1e-12)
+    got = formula(answer, ("alpha", "beta"))(a, a)
+    recognise(got, [0.0, 1 / np.sqrt(3), 1.0], _weight_candidates(a, a),
+             "the weights of (90°, 90°), (60°, 60°), (45°, 45°)", rtol=1e-12, atol=1e-12)
 
 
 @ex.add("non-Delaunay edges: negative when α + β > π, zero when α + β = π",
@@ -474,9 +417,9 @@ def _(answer):
     b = np.minimum(b, np.pi - 0.02)
     a = np.r_[a, 0.7, 1.9]
     b = np.r_[b, np.pi - 0.7, np.pi - 1.9]
-    got = _formula(answer, ("alpha", "beta"))(a, b)
-    _compare(got, 0.5 * (_cot(a) + _cot(b)), _weight_candidates(a, b),
-             "the weight of edges with α + β ≥ π")
+    got = formula(answer, ("alpha", "beta"))(a, b)
+    recognise(got, 0.5 * (_cot(a) + _cot(b)), _weight_candidates(a, b),
+             "the weight of edges with α + β ≥ π", atol=1e-9)
 
 
 @ex.add("the off-diagonal entries of ddg.cotan_laplacian on a jittered grid, from the two "
@@ -496,8 +439,8 @@ def _(answer):
     L = cotan_laplacian(V, F).tocsr()
     E = topo.edges[interior]
     want = np.asarray(L[E[:, 0], E[:, 1]]).ravel()
-    got = _formula(answer, ("alpha", "beta"))(a, b)
-    _compare(got, want, _weight_candidates(a, b), "the weights of the interior edges")
+    got = formula(answer, ("alpha", "beta"))(a, b)
+    recognise(got, want, _weight_candidates(a, b), "the weights of the interior edges", atol=1e-9)
 
 
 # --------------------------------------------------------------------------------------
@@ -563,8 +506,8 @@ def _energy_candidates(f, t):
 def _(answer):
     X, t = _random_triangles(300, 21)
     f = np.random.default_rng(22).standard_normal((300, 3))
-    got = _formula(answer, _E_NAMES)(f[:, 0], f[:, 1], f[:, 2], t[:, 0], t[:, 1], t[:, 2])
-    _compare(got, _dirichlet_exact(X, f), _energy_candidates(f, t), "the energy", tol=1e-8)
+    got = formula(answer, _E_NAMES)(f[:, 0], f[:, 1], f[:, 2], t[:, 0], t[:, 1], t[:, 2])
+    recognise(got, _dirichlet_exact(X, f), _energy_candidates(f, t), "the energy", rtol=1e-8, atol=1e-8)
 
 
 @ex.add("depends only on differences: zero for constant f, unchanged when a constant is added",
@@ -572,7 +515,7 @@ def _(answer):
 def _(answer):
     X, t = _random_triangles(50, 23, obtuse=False)
     f = np.random.default_rng(24).standard_normal((50, 3))
-    fn = _formula(answer, _E_NAMES)
+    fn = formula(answer, _E_NAMES)
     c = np.full(50, 1.7)
     zero = fn(c, c, c, t[:, 0], t[:, 1], t[:, 2])
     if not np.abs(zero).max() < 1e-10:
@@ -595,8 +538,8 @@ def _(answer):
     f = np.sin(2 * V[:, 0]) + V[:, 1] * V[:, 2]
     t = corner_angles(V, F)
     fF = f[F]
-    got = _formula(answer, _E_NAMES)(fF[:, 0], fF[:, 1], fF[:, 2], t[:, 0], t[:, 1], t[:, 2])
+    got = formula(answer, _E_NAMES)(fF[:, 0], fF[:, 1], fF[:, 2], t[:, 0], t[:, 1], t[:, 2])
     want = -0.5 * f @ (cotan_laplacian(V, F) @ f)
     total = np.array([got.sum()])
     cands = [(np.array([c.sum()]), m) for c, m in _energy_candidates(fF, t)]
-    _compare(total, np.array([want]), cands, "the total energy", tol=1e-9)
+    recognise(total, np.array([want]), cands, "the total energy", rtol=1e-9, atol=1e-9)

@@ -50,6 +50,7 @@ from ..shapes import (
 )
 from ..surfaces import ExactSphere, ExactTorus
 from . import exercise
+from ._derivation import formula, recognise
 from ._calls import call_on_copies
 from ._samples import height_field as _hf
 from ._samples import noisy_sphere as _noisy_sphere
@@ -372,44 +373,12 @@ def _(fn):
 # derivation exercises: the reader's answer is a formula (function or sympy expression)
 # --------------------------------------------------------------------------------------
 
-def _formula(answer, names):
-    """The reader's answer as a function of the named arguments.
-
-    A sympy expression is turned into a NumPy function of the symbols called ``names``
-    (other free symbols are an error that names them); a function is used as it is.
-    """
-    if callable(answer) and not hasattr(answer, "free_symbols"):
-        return answer
-    import sympy
-
-    unknown = sorted(str(x) for x in answer.free_symbols if str(x) not in names)
-    if unknown:
-        raise AssertionError(f"the expression uses the symbols {unknown}; only {list(names)} "
-                             "are allowed.")
-    own = {str(x): x for x in answer.free_symbols}  # keep the reader's assumptions
-    return sympy.lambdify([own.get(n, sympy.Symbol(n)) for n in names], answer, modules="numpy")
-
-
 def _values(fn, *columns):
     """``fn`` applied row by row to the columns (scalars in, one float out per row)."""
     out = np.array([float(np.asarray(fn(*row), dtype=float)) for row in zip(*columns)])
     if not np.isfinite(out).all():
         raise AssertionError("the formula gives NaN or infinite values for some inputs.")
     return out
-
-
-def _diagnose(got, want, wrongs, what, rtol=1e-9):
-    """Raise ``AssertionError`` unless ``got == want``; name a recognised wrong answer."""
-    scale = np.maximum(np.abs(want), 1e-300)
-    if np.all(np.abs(got - want) <= rtol * np.maximum(scale, np.abs(want).max() * 1e-6)):
-        return
-    for values, message in wrongs:
-        values = np.asarray(values, dtype=float)
-        if (values.shape == got.shape and np.isfinite(values).all()
-                and np.allclose(got, values, rtol=1e-9, atol=1e-12 * np.abs(values).max())):
-            raise AssertionError(f"{what}: {message}")
-    r = int(np.argmax(np.abs(got - want) / scale))
-    raise AssertionError(f"{what}: for input #{r} you give {got[r]:.6g}, expected {want[r]:.6g}.")
 
 
 def _random_triangles(seed, k, obtuse=None):
@@ -482,7 +451,7 @@ _VOR_NAMES = ("l_ij", "l_ik", "theta_j", "theta_k")
 
 
 def _voronoi_check(fn, T, what):
-    fn = _formula(fn, _VOR_NAMES)
+    fn = formula(fn, _VOR_NAMES)
     cols = _voronoi_inputs(T)
     got = _values(fn, *cols)
     want, wrongs = _voronoi_truth_and_wrongs(*cols)
@@ -491,7 +460,7 @@ def _voronoi_check(fn, T, what):
     pieces = corner_cell_pieces(T.reshape(-1, 3), F, "voronoi")[:, 0]
     shoelace = np.array([polygon_area(q) for q in pieces])
     assert np.allclose(want, shoelace, rtol=1e-10, atol=1e-14)
-    _diagnose(got, want, wrongs, what)
+    recognise(got, want, wrongs, what)
 
 
 @ex.add("40 random acute triangles: the area of (x_i, m_ij, c_T, m_ik), measured by the "
@@ -514,7 +483,7 @@ def _(fn):
         hint="call your formula once per corner with the cyclic relabelling (i, j, k) → "
              "(j, k, i) → (k, i, j); the circumcentre is shared by the three pieces.")
 def _(fn):
-    fn = _formula(fn, _VOR_NAMES)
+    fn = formula(fn, _VOR_NAMES)
     T = _random_triangles(14, 30)
     total = np.zeros(len(T))
     for shift in range(3):
@@ -524,7 +493,7 @@ def _(fn):
                          "triangle has area ½ · ½ℓ · ½ℓ cot θ)."),
               (area / 2, "the pieces add up to half the area: a factor 2 too much in the "
                          "denominator (⅛, not ⅟₁₆).")]
-    _diagnose(total, area, wrongs, "sum of the three pieces")
+    recognise(total, area, wrongs, "sum of the three pieces")
 
 
 # --------------------------------------------------------------------------------------
@@ -578,7 +547,7 @@ def _(fn):
     theta = np.arccos(np.einsum("ki,ki->k", A, B)
                       / (np.linalg.norm(A, axis=1) * np.linalg.norm(B, axis=1)))
     assert np.allclose(want, 1 / np.tan(theta))
-    _diagnose(_cot_values(fn, A, B), want, wrongs, "random vectors")
+    recognise(_cot_values(fn, A, B), want, wrongs, "random vectors")
 
 
 @ex.add("right angle gives 0, obtuse angles negative values; independent of the lengths "
@@ -590,8 +559,8 @@ def _(fn):
     B = np.cross(A, rng.standard_normal((20, 3)))                     # a ⟂ b
     B[10:] -= 0.7 * A[10:] * (np.linalg.norm(B[10:], axis=1) / np.linalg.norm(A[10:], axis=1))[:, None]
     want, wrongs = _cot_wrongs(A, B)
-    _diagnose(_cot_values(fn, A, B), want, wrongs, "right and obtuse angles")
-    _diagnose(_cot_values(fn, 3 * A, B / 5), want, wrongs, "the vectors rescaled")
+    recognise(_cot_values(fn, A, B), want, wrongs, "right and obtuse angles")
+    recognise(_cot_values(fn, 3 * A, B / 5), want, wrongs, "the vectors rescaled")
 
 
 @ex.add("nearly parallel and nearly opposite vectors (θ = 1e-7 and π − 1e-7): accurate to 1e-9 "

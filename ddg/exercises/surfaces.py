@@ -38,6 +38,7 @@ from .. import surfaces as _surfaces
 from ..surfaces import surface_fields
 from . import exercise
 from ._calls import call_on_copies
+from ._derivation import formula, recognise
 
 __all__ = ["ellipsoid_area"]
 
@@ -419,7 +420,6 @@ def _(fn):
 # derivation exercises: curvatures of a graph, geodesic curvature of a circle of latitude
 # --------------------------------------------------------------------------------------
 
-from .laplace import _compare, _formula  # noqa: E402  (the shared formula helpers)
 
 _GRAPH_NAMES = ("f_x", "f_y", "f_xx", "f_xy", "f_yy")
 
@@ -507,8 +507,8 @@ ex = exercise("graph-gaussian-curvature", "derivation: the Gaussian curvature of
         hint="at a critical point g = I and h = −Hess f, so K = det h.")
 def _(answer):
     d = _graph_samples(31, critical=True)
-    got = _formula(answer, _GRAPH_NAMES)(*d)
-    _compare(got, _graph_K(*d), _K_candidates(d), "K at critical points")
+    got = formula(answer, _GRAPH_NAMES)(*d)
+    recognise(got, _graph_K(*d), _K_candidates(d), "K at critical points", atol=1e-9)
 
 
 @ex.add("200 random values of the five derivatives: K = det h / det g",
@@ -516,8 +516,8 @@ def _(answer):
              "h_ij = −⟨n, ∂_ij x⟩ with n = (−f_x, −f_y, 1) / √det g.")
 def _(answer):
     d = _graph_samples(32)
-    got = _formula(answer, _GRAPH_NAMES)(*d)
-    _compare(got, _graph_K(*d), _K_candidates(d), "K")
+    got = formula(answer, _GRAPH_NAMES)(*d)
+    recognise(got, _graph_K(*d), _K_candidates(d), "K", atol=1e-9)
 
 
 @ex.add("three graphs (paraboloid, saddle, a sine hill) at random points: the K of "
@@ -525,8 +525,8 @@ def _(answer):
         hint="your formula is evaluated at the derivatives of each f; it must not use x or y.")
 def _(answer):
     d, K, _ = _graph_fields(1)
-    got = _formula(answer, _GRAPH_NAMES)(*d)
-    _compare(got, K, _K_candidates(d), "K of the three graphs", tol=1e-8)
+    got = formula(answer, _GRAPH_NAMES)(*d)
+    recognise(got, K, _K_candidates(d), "K of the three graphs", rtol=1e-8, atol=1e-8)
 
 
 # graph-mean-curvature ---------------------------------------------------------------------
@@ -539,16 +539,16 @@ ex = exercise("graph-mean-curvature", "derivation: the mean curvature of a graph
         hint="at a critical point g = I, n = (0, 0, 1) and h = −Hess f.")
 def _(answer):
     d = _graph_samples(41, critical=True)
-    got = _formula(answer, _GRAPH_NAMES)(*d)
-    _compare(got, _graph_H(*d), _H_candidates(d), "H at critical points")
+    got = formula(answer, _GRAPH_NAMES)(*d)
+    recognise(got, _graph_H(*d), _H_candidates(d), "H at critical points", atol=1e-9)
 
 
 @ex.add("200 random values of the five derivatives: H = ½ tr(g⁻¹h)",
         hint="g⁻¹ = (I − ∇f ∇fᵀ / W²) with W² = 1 + f_x² + f_y² and h = −Hess f / W.")
 def _(answer):
     d = _graph_samples(42)
-    got = _formula(answer, _GRAPH_NAMES)(*d)
-    _compare(got, _graph_H(*d), _H_candidates(d), "H")
+    got = formula(answer, _GRAPH_NAMES)(*d)
+    recognise(got, _graph_H(*d), _H_candidates(d), "H", atol=1e-9)
 
 
 @ex.add("three graphs (paraboloid, saddle, a sine hill) at random points: the H of "
@@ -556,8 +556,8 @@ def _(answer):
         hint="the book's H = ½(κ1 + κ2) with the normal x_u × x_v / |x_u × x_v|.")
 def _(answer):
     d, _, H = _graph_fields(2)
-    got = _formula(answer, _GRAPH_NAMES)(*d)
-    _compare(got, H, _H_candidates(d), "H of the three graphs", tol=1e-8)
+    got = formula(answer, _GRAPH_NAMES)(*d)
+    recognise(got, H, _H_candidates(d), "H of the three graphs", rtol=1e-8, atol=1e-8)
 
 
 # cap-geodesic-curvature -------------------------------------------------------------------
@@ -589,7 +589,7 @@ def _kg_candidates(alpha, rho):
 def _(answer):
     rho = np.array([0.5, 1.0, 3.0])
     alpha = np.full(3, np.pi / 2)
-    got = _formula(answer, ("alpha", "rho"))(alpha, rho)
+    got = formula(answer, ("alpha", "rho"))(alpha, rho)
     if not np.abs(got).max() < 1e-12:
         raise AssertionError(f"at α = π/2 your formula gives {got.tolist()}, not 0.")
 
@@ -601,16 +601,16 @@ def _(answer):
 def _(answer):
     rng = np.random.default_rng(51)
     alpha, rho = rng.uniform(0.05, np.pi - 0.05, 100), rng.uniform(0.2, 5.0, 100)
-    got = _formula(answer, ("alpha", "rho"))(alpha, rho)
-    _compare(got, np.cos(alpha) / (np.sin(alpha) * rho), _kg_candidates(alpha, rho),
-             "k_g of the circle of latitude")
+    got = formula(answer, ("alpha", "rho"))(alpha, rho)
+    recognise(got, np.cos(alpha) / (np.sin(alpha) * rho), _kg_candidates(alpha, rho),
+             "k_g of the circle of latitude", atol=1e-9)
 
 
 @ex.add("scaling: k_g(α, λρ) = k_g(α, ρ) / λ",
         hint="a curvature has the unit 1/length.")
 def _(answer):
     alpha = np.array([0.3, 1.0, 2.0])
-    fn = _formula(answer, ("alpha", "rho"))
+    fn = formula(answer, ("alpha", "rho"))
     k1, k10 = fn(alpha, np.ones(3)), fn(alpha, np.full(3, 10.0))
     if not np.allclose(k10 * 10, k1, rtol=1e-10, atol=1e-12):
         raise AssertionError(f"k_g at ρ = 1: {np.round(k1, 6).tolist()}, at ρ = 10: "
