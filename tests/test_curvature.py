@@ -18,7 +18,7 @@ def test_gauss_bonnet_closed(name, V, F, genus):
 def test_gauss_bonnet_with_boundary(name, V, F, b, genus):
     t = ddg.Topology(F)
     total = ddg.angle_defect(V, F)[~t.is_boundary_vertex].sum() + ddg.boundary_geodesic_curvature(V, F).sum()
-    assert total == pytest.approx(2 * np.pi * t.euler_characteristic, abs=1e-11)
+    assert total == pytest.approx(2 * np.pi * t.euler_characteristic, abs=1e-12)  # 8.0e-15 measured
     assert np.all(ddg.boundary_geodesic_curvature(V, F)[~t.is_boundary_vertex] == 0)
 
 
@@ -29,7 +29,7 @@ def test_gauss_bonnet_on_real_meshes_and_libigl(mesh):
     V, F = ddg.load_mesh(shared_mesh_path(mesh))
     d = ddg.angle_defect(V, F)
     assert d.sum() == pytest.approx(4 * np.pi, abs=1e-10)
-    assert np.abs(d - igl.gaussian_curvature(V, F)).max() < 1e-12
+    assert np.abs(d - igl.gaussian_curvature(V, F)).max() < 5e-13  # 2.7e-15 measured
 
 
 def test_invariance_and_scaling():
@@ -40,24 +40,27 @@ def test_invariance_and_scaling():
     K, H = ddg.gaussian_curvature(V, F), ddg.cotan_mean_curvature(V, F)
     for s in (0.5, 3.0):
         W = s * V @ Q.T + [1.0, -2.0, 0.5]
-        assert np.allclose(ddg.gaussian_curvature(W, F), K / s**2)
-        assert np.allclose(ddg.cotan_mean_curvature(W, F), H / s)
-        assert np.allclose(ddg.angle_defect(W, F), ddg.angle_defect(V, F))
+        # |K| <= 4.2, |H| <= 1.6: errors of 7.9e-14 / s^2, 8.1e-14 / s and 3.6e-15 measured
+        assert np.allclose(ddg.gaussian_curvature(W, F), K / s**2, rtol=0, atol=1e-11 / s**2)
+        assert np.allclose(ddg.cotan_mean_curvature(W, F), H / s, rtol=0, atol=1e-11 / s)
+        assert np.allclose(ddg.angle_defect(W, F), ddg.angle_defect(V, F), rtol=0, atol=5e-13)
 
 
 def test_sphere_conventions():
     V, F = ddg.icosphere(4, radius=2.0)
-    assert np.allclose(ddg.cotan_mean_curvature(V, F), 0.5, rtol=1e-3)  # H = 1/r > 0 outward
+    # H = 1/r > 0 outward; O(h^2) on icosphere(4): 8.7e-6 relative measured
+    assert np.allclose(ddg.cotan_mean_curvature(V, F), 0.5, rtol=2e-5, atol=0)
     Hn = ddg.mean_curvature_normal(V, F)
-    assert np.allclose(Hn, V / 4, atol=3e-3)  # H n = n / r = x / r^2, up to an O(h) tangential part
-    assert np.allclose(ddg.gaussian_curvature(V, F), 0.25, rtol=2e-3)
+    # H n = n / r = x / r^2, up to an O(h) tangential part: 1.9e-3 measured
+    assert np.allclose(Hn, V / 4, rtol=0, atol=3e-3)
+    assert np.allclose(ddg.gaussian_curvature(V, F), 0.25, rtol=2e-3, atol=0)  # 1.4e-3 measured
     # flipping the orientation flips the sign of H, not of K
     Fr = F[:, [0, 2, 1]]
-    assert np.allclose(ddg.cotan_mean_curvature(V, Fr), -ddg.cotan_mean_curvature(V, F))
-    assert np.allclose(ddg.gaussian_curvature(V, Fr), ddg.gaussian_curvature(V, F))
-    # integrated: -1/2 L_w x
+    assert np.allclose(ddg.cotan_mean_curvature(V, Fr), -ddg.cotan_mean_curvature(V, F), rtol=0, atol=1e-15)  # 0 measured
+    assert np.allclose(ddg.gaussian_curvature(V, Fr), ddg.gaussian_curvature(V, F), rtol=0, atol=1e-15)
+    # integrated: -1/2 L_w x (8.7e-19 measured; the entries are at most 1.1e-2)
     assert np.allclose(ddg.mean_curvature_normal(V, F, integrated=True),
-                       Hn * ddg.vertex_areas(V, F)[:, None])
+                       Hn * ddg.vertex_areas(V, F)[:, None], rtol=0, atol=1e-16)
 
 
 def test_principal_curvatures_need_an_explicit_choice_where_h2_below_k():
@@ -65,29 +68,32 @@ def test_principal_curvatures_need_an_explicit_choice_where_h2_below_k():
     with pytest.raises(ddg.MeshError, match="H\\^2 < K at .* pass clip=True"):
         ddg.principal_curvatures(V, F)
     k1, k2 = ddg.principal_curvatures(V, F, clip=True)
-    assert np.allclose(k1, k2) and np.allclose(k1, 1, rtol=1e-3)
+    assert np.allclose(k1, k2, rtol=0, atol=1e-15)  # clipped: equal (0 measured)
+    assert np.allclose(k1, 1, rtol=1e-4, atol=0)  # O(h^2) on icosphere(3): 3.5e-5 measured
     Vc, Fc = ddg.torus(1.0, 0.4, 64, 32)
     t = ddg.ExactTorus(1.0, 0.4)
     kmin, kmax = ddg.principal_curvatures(Vc, Fc, clip=True)
     emin, emax = t.principal_curvatures(Vc)
-    assert np.abs(kmax - emax).max() < 0.05 and np.abs(kmin - emin).max() < 0.05
+    # discretization errors on the 64 x 32 torus: 5.8e-3, 6.7e-3 measured
+    assert np.abs(kmax - emax).max() < 2e-2 and np.abs(kmin - emin).max() < 2e-2
     assert (kmin <= kmax).all()
 
 
 def test_curves():
     th = np.linspace(0, 2 * np.pi, 40, endpoint=False)
     circle = np.c_[3 * np.cos(th), 3 * np.sin(th)]
-    assert ddg.curve_turning_angles(circle).sum() == pytest.approx(2 * np.pi)
-    assert ddg.curve_turning_angles(circle[::-1]).sum() == pytest.approx(-2 * np.pi)
+    assert ddg.curve_turning_angles(circle).sum() == pytest.approx(2 * np.pi, rel=1e-14, abs=0)  # 0 measured
+    assert ddg.curve_turning_angles(circle[::-1]).sum() == pytest.approx(-2 * np.pi, rel=1e-14, abs=0)
     # a regular polygon: kappa = turning angle / side = (2 pi / k) / (2 R sin(pi / k))
-    assert np.allclose(ddg.curve_curvature(circle), (2 * np.pi / 40) / (2 * 3 * np.sin(np.pi / 40)))
+    assert np.allclose(ddg.curve_curvature(circle), (2 * np.pi / 40) / (2 * 3 * np.sin(np.pi / 40)),
+                       rtol=2e-12, atol=0)  # 1.1e-14 measured
     twice = np.c_[np.cos(2 * th), np.sin(2 * th)]  # winds twice: turning number 2
-    assert ddg.curve_turning_angles(twice).sum() == pytest.approx(4 * np.pi)
+    assert ddg.curve_turning_angles(twice).sum() == pytest.approx(4 * np.pi, rel=1e-14, abs=0)  # 0 measured
     figure8 = np.c_[np.sin(th), np.sin(th) * np.cos(th)]
-    assert ddg.curve_turning_angles(figure8).sum() == pytest.approx(0, abs=1e-12)
+    assert ddg.curve_turning_angles(figure8).sum() == pytest.approx(0, abs=5e-14)  # 4.4e-16 measured
     helix = np.c_[np.cos(th), np.sin(th), 0.1 * th]
     k = ddg.curve_curvature(helix, closed=False)
-    assert len(k) == 38 and np.allclose(k, k[0]) and (k > 0).all()
+    assert len(k) == 38 and np.allclose(k, k[0], rtol=2e-12, atol=0) and (k > 0).all()  # 1.1e-14 measured
     with pytest.raises(ValueError, match="repeated consecutive points"):
         ddg.curve_curvature(np.array([[0.0, 0], [0, 0], [1, 0], [1, 1]]))
     with pytest.raises(ValueError, match="shape"):
@@ -177,7 +183,8 @@ def test_principal_curvatures_at_boundary_vertices():
     k1, k2 = ddg.principal_curvatures(Vt, Ft, boundary="raise")
     assert not k1.mask.any()
     e1, e2 = ddg.ExactTorus(1.0, 0.4).principal_curvatures(Vt)
-    assert np.abs(k1 - e1).max() < 0.1 and np.abs(k2 - e2).max() < 0.1
+    # discretization errors on the 32 x 16 torus: 2.6e-2, 2.3e-2 measured
+    assert np.abs(k1 - e1).max() < 5e-2 and np.abs(k2 - e2).max() < 5e-2
     # a curved open patch: the interior vertices are computed, the boundary ones masked
     Vc, Fc = ddg.grid(8, 8)
     Vc = np.column_stack([Vc[:, 0], Vc[:, 1], 0.2 * (Vc[:, 0] ** 2 - Vc[:, 1] ** 2)])
