@@ -22,7 +22,7 @@ OUT = REPO / "binder" / "requirements.txt"
 
 # What the notebooks import, besides ddg (whose own dependencies come from pyproject.toml).
 RUNTIME = ["numpy", "scipy", "trimesh", "numba", "matplotlib", "pyvista", "vtk", "plotly",
-           "ipywidgets", "sympy", "ipykernel", "pillow", "libigl"]
+           "ipywidgets", "sympy", "ipykernel", "pillow", "libigl", "scikit-fem"]
 
 
 def _norm(name: str) -> str:
