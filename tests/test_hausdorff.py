@@ -11,17 +11,8 @@ import pytest
 
 import ddg
 from ddg import _bvh
+from ddg import _reference
 from ddg import convergence as cv
-
-
-def _brute_closest(P, V, F):
-    """Reference: every point against every face with the NumPy region test."""
-    X = V[F]
-    d = np.empty(len(P))
-    for k, p in enumerate(P):
-        q = ddg.point_triangle_closest(np.repeat(p[None], len(F), 0), X[:, 0], X[:, 1], X[:, 2])
-        d[k] = np.linalg.norm(q - p, axis=1).min()
-    return d
 
 
 def _triangle(shift=(0.0, 0.0, 0.0)):
@@ -51,7 +42,7 @@ def test_kernel_matches_the_numpy_reference_including_degenerate_triangles():
     C[40:80] = A[40:80] + 0.3 * (B[40:80] - A[40:80])  # collinear corners
     B[80:100] = C[80:100] = A[80:100]  # a point
     P = 2 * rng.normal(size=(400, 3))
-    ref = ddg.point_triangle_closest(P, A, B, C)
+    ref = _reference.closest_on_triangle(P, A, B, C)
     assert np.isfinite(ref).all()
     got = np.array([_bvh.closest_on_triangle(*P[k], *A[k], *B[k], *C[k]) for k in range(400)])
     assert np.abs(got - ref).max() < 1e-14
@@ -67,7 +58,7 @@ def test_closest_points_on_mesh_match_brute_force_with_degenerate_faces():
     rng = np.random.default_rng(0)
     P = rng.uniform(-1.6, 1.6, (150, 3))
     Q, face, dist = ddg.closest_points_on_mesh(P, V, F)
-    assert np.abs(dist - _brute_closest(P, V, F)).max() < 1e-14
+    assert np.abs(dist - np.sqrt(_reference.closest_points(P, V, F)[2])).max() < 1e-14
     assert np.allclose(np.linalg.norm(Q - P, axis=1), dist, atol=1e-15)
     X = V[F[face]]
     again = ddg.point_triangle_closest(P, X[:, 0], X[:, 1], X[:, 2])
@@ -143,7 +134,7 @@ def test_grid_plus_one_large_triangle():
     assert d == pytest.approx(igl.hausdorff(V, F, W, F), abs=1e-12)
     rng = np.random.default_rng(1)
     P = rng.uniform(-2, 3, (60, 3))
-    assert np.abs(ddg.closest_points_on_mesh(P, V, F)[2] - _brute_closest(P, V, F)).max() < 1e-14
+    assert np.abs(ddg.closest_points_on_mesh(P, V, F)[2] - np.sqrt(_reference.closest_points(P, V, F)[2])).max() < 1e-14
 
 
 def test_memory_is_linear_on_a_50k_face_pair():
@@ -212,20 +203,14 @@ def test_hausdorff_errors():
 
 def test_triangle_upper_bound_kernel_matches_brute_force():
     # the bound of the surface distance: min over faces g of max over corners of d(corner, g),
-    # compiled tree search against every face with the NumPy reference
+    # compiled tree search against its NumPy twin (every face)
     V, F = ddg.torus(1, 0.4, 12, 6, diagonal="random", seed=4)
     rng = np.random.default_rng(2)
     T = rng.uniform(-1.5, 1.5, (40, 1, 3)) + 0.2 * rng.normal(size=(40, 3, 3))
     tree = ddg.geometry._FaceTree(V, F)
     got = tree.upper_bounds(T, np.full((40, 3), -1))
     hinted = tree.upper_bounds(T, rng.integers(0, len(F), (40, 3)))
-    X = V[F]
-    want = np.empty(40)
-    for k in range(40):
-        d = [np.linalg.norm(ddg.point_triangle_closest(np.repeat(T[k, c][None], len(F), 0),
-                                                      X[:, 0], X[:, 1], X[:, 2]) - T[k, c], axis=1)
-             for c in range(3)]
-        want[k] = np.max(d, axis=0).min()
+    want = np.sqrt(_reference.triangle_upper_bounds(T, V, F))
     assert np.abs(got - want).max() < 1e-14 and np.abs(hinted - want).max() < 1e-14
     # and it bounds the distance of every point of the triangle
     lam = rng.dirichlet(np.ones(3), 50)
