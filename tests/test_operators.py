@@ -16,6 +16,15 @@ def _dense(A):
     return A.toarray() if sp.issparse(A) else np.asarray(A)
 
 
+def _canonical(A):
+    """Column indices strictly increasing in every row of a CSR matrix: sorted, no repeats.
+
+    Read from the index arrays, not from scipy's ``has_sorted_indices``, which ddg sets
+    itself (it trusts the compiled assembly) and scipy then reports back unchecked."""
+    row = np.repeat(np.arange(A.shape[0]), np.diff(A.indptr))
+    return bool(np.all(np.diff(row * A.shape[1] + A.indices) > 0))
+
+
 # --------------------------------------------------------------------------------------
 # worked by hand
 # --------------------------------------------------------------------------------------
@@ -46,8 +55,7 @@ def test_cotan_assembly_on_awkward_connectivity():
     # ... the compiled assembly behind it handles it all the same
     indptr, indices, data = ddg._kernels.cotan_csr(F, ddg.corner_cotangents(V, F), len(V))
     L = sp.csr_matrix((data, indices, indptr), shape=(len(V), len(V)))  # vertex 8: a zero row
-    L.has_sorted_indices = True
-    assert L.has_sorted_indices and L.has_canonical_format
+    assert _canonical(L)
     # against the NumPy twin of the assembly, with cotangents from the twin of the face kernel
     dbl, _, dots, _ = _reference.face_kernel(V, F)
     indptr, indices, data = _reference.cotan_csr(F, dots / dbl[:, None], len(V))
@@ -77,7 +85,7 @@ def test_cotan_identities(name, V, F):
     n = len(V)
     assert np.abs(L @ np.ones(n)).max() < 2e-13  # 1.8e-15 measured
     assert abs(L - L.T).max() < 1e-14
-    assert L.has_sorted_indices
+    assert L.has_sorted_indices and _canonical(L)  # the flag ddg sets, and what it claims
     G = ddg.gradient_operator(V, F)
     A = ddg.face_areas(V, F)
     # 5.2e-16 * max(1, |L|) measured, both
