@@ -38,7 +38,8 @@ def test_point_triangle_closest_in_every_region():
              (-1, 0.5, 3): (0, 0.5, 0), (1, 1, 0): (0.5, 0.5, 0), (0.2, 0.3, -4): (0.2, 0.3, 0)}
     P = np.array(list(cases), dtype=float)
     Q = ddg.point_triangle_closest(P, np.tile(a, (7, 1)), np.tile(b, (7, 1)), np.tile(c, (7, 1)))
-    assert np.allclose(Q, np.array([np.asarray(q, float) for q in cases.values()]), rtol=0, atol=5e-15)  # 2.8e-17 measured
+    want = np.array([np.asarray(q, float) for q in cases.values()])
+    assert np.allclose(Q, want, rtol=0, atol=5e-15)  # 2.8e-17 measured
 
 
 def test_closest_points_on_mesh_are_exact():
@@ -134,7 +135,8 @@ def test_geometric_splitting_triangle_by_triangle(surface, mesh):
     # A = P Q^-1 P, checked with finite differences: 5.7e-10 at most measured
     assert np.abs(sp["A"] - A).max() < 2e-9
     q = np.sort(np.linalg.eigvalsh(sp["Q"]), axis=1)
-    assert np.allclose(q[:, 0], sp["cos"] ** 2, rtol=0, atol=2e-13) and np.allclose(q[:, 1], 1, rtol=0, atol=2e-13)  # 1.1e-15
+    assert np.allclose(q[:, 0], sp["cos"] ** 2, rtol=0, atol=2e-13)  # 1.1e-15 measured
+    assert np.allclose(q[:, 1], 1, rtol=0, atol=2e-13)
     assert (np.linalg.eigvalsh(sp["P"]) > 0).all()  # within the reach
 
 

@@ -56,7 +56,8 @@ def test_sphere_conventions():
     assert np.allclose(ddg.gaussian_curvature(V, F), 0.25, rtol=2e-3, atol=0)  # 1.4e-3 measured
     # flipping the orientation flips the sign of H, not of K
     Fr = F[:, [0, 2, 1]]
-    assert np.allclose(ddg.cotan_mean_curvature(V, Fr), -ddg.cotan_mean_curvature(V, F), rtol=0, atol=1e-15)  # 0 measured
+    # 0 measured
+    assert np.allclose(ddg.cotan_mean_curvature(V, Fr), -ddg.cotan_mean_curvature(V, F), rtol=0, atol=1e-15)
     assert np.allclose(ddg.gaussian_curvature(V, Fr), ddg.gaussian_curvature(V, F), rtol=0, atol=1e-15)
     # integrated: -1/2 L_w x (8.7e-19 measured; the entries are at most 1.1e-2)
     assert np.allclose(ddg.mean_curvature_normal(V, F, integrated=True),

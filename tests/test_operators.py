@@ -169,7 +169,8 @@ def test_scale_and_rigid_motion_invariance(rng):
         assert abs(ddg.cotan_laplacian(W, F) - L).max() < 5e-13  # 5.3e-15 measured
     # pointwise operator scales like 1/s^2
     f = V[:, 2]
-    assert np.allclose(ddg.laplace_beltrami(2 * V, F, f), ddg.laplace_beltrami(V, F, f) / 4, rtol=0, atol=1e-15)  # 0 measured
+    assert np.allclose(ddg.laplace_beltrami(2 * V, F, f), ddg.laplace_beltrami(V, F, f) / 4,
+                       rtol=0, atol=1e-15)  # 0 measured
 
 
 def test_permutation_equivariance(rng):
