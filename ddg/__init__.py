@@ -38,6 +38,10 @@ module                           what it holds (chapter)
 :mod:`ddg.convergence`           Hausdorff distance, normal deviation, metric distortion,
                                  weak mean-curvature errors, quadrature, the Schwarz
                                  lantern (Convergence of discrete geometry)
+:mod:`ddg.elasticity`            densities, stresses and elasticity tensors of hyperelastic
+                                 models, linear elasticity, the membrane and bending limit
+                                 densities (Elasticity and plate models; Γ-convergence and
+                                 thin limits)
 :mod:`ddg.plotting`              figures (PyVista off screen, interactive plotly views)
 :mod:`ddg.exercises`             the exercise checker
 ===============================  ============================================================
@@ -196,7 +200,7 @@ from .convergence import (
     normal_deviation,
     weak_mean_curvature_error,
 )
-from . import cells, convergence, curvature, datastructures, exercises, functions, geometry, io, laplacians, mesh, quality, shapes, subdivision, surfaces  # noqa: E402
+from . import cells, convergence, curvature, datastructures, elasticity, exercises, functions, geometry, io, laplacians, mesh, quality, shapes, subdivision, surfaces  # noqa: E402
 
 __version__ = "0.1.0"
 
@@ -237,6 +241,7 @@ __all__ = [
     "edge_lengths",
     "edge_normals",
     "edge_shape_operators",
+    "elasticity",
     "enclosed_volume",
     "ExactCylinder",
     "ExactEllipsoid",
