@@ -60,9 +60,13 @@ Each point is checked in ``tests/test_elasticity.py``.
   :math:`W(1_d) = \frac{d\mu}{2} + \frac{\lambda}{4} + c` forces
   :math:`c = -\frac{d\mu}{2} - \frac{\lambda}{4}` (:math:`-\mu - \frac{\lambda}{4}` for
   d = 2, :math:`-\frac{3\mu}{2} - \frac{\lambda}{4}` for d = 3; the product
-  :math:`\lambda\mu` is not even a stress). Its §4.4 membrane density ends with
-  :math:`-\mu - \frac14`, the right d = 2 constant for :math:`\lambda = 1`. Checked in
-  ``test_lecture_constant_derived_with_sympy``.
+  :math:`\lambda\mu` does not even have the units of a stress). Checked in
+  ``test_lecture_constant_derived_with_sympy``. Its §4.3/§4.4 membrane density
+  :math:`\frac{\mu}{2}\ln A + \frac14\det A - (\frac{\mu}{2} + \frac14)\log\det A - \mu - \frac14`
+  is this density in :math:`A = F^{\mathsf T}F` for d = 2, with ":math:`\ln A`" standing for
+  :math:`\operatorname{tr}A` and :math:`\frac14` for :math:`\frac{\lambda}{4}` (the right
+  constant :math:`-\mu - \frac{\lambda}{4}` with :math:`\lambda` dropped). Checked in
+  ``test_membrane_density_of_section_4_4_is_the_lecture_density``.
 * Frame indifference: Lecture 004 writes :math:`W(D\phi) = W(Q^{\mathsf T}D\phi\,Q)`;
   this is wrong because frame indifference is invariance under a rotation of the
   deformed configuration only, :math:`W(QD\phi) = W(D\phi)`; the conjugation is the

@@ -100,6 +100,22 @@ def test_lecture_constant_derived_with_sympy(d):
     assert sp.expand(Q - lam * Gs.trace() ** 2 - 2 * mu * sum(x ** 2 for x in symG)) == 0
 
 
+def test_membrane_density_of_section_4_4_is_the_lecture_density():
+    """mu/2 tr A + lam/4 det A - (mu/2 + lam/4) log det A - mu - lam/4 at A = F^T F is the
+    d = 2 lecture density; the lecture prints ln A for tr A and 1/4 for lam/4."""
+    rng = np.random.default_rng(20)
+    F = np.stack([positive(rng, 2, 0.6) for _ in range(10)])
+    A = np.swapaxes(F, 1, 2) @ F
+    trA, detA = np.trace(A, axis1=1, axis2=2), np.linalg.det(F) ** 2  # det A, without the LU of A
+
+    def mem(lam_coef):
+        return MU / 2 * trA + lam_coef / 4 * detA - (MU / 2 + lam_coef / 4) * np.log(detA) - MU - lam_coef / 4
+
+    np.testing.assert_allclose(mem(LAM), W(F, "lecture"), rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(mem(1.0), W(F, "lecture", MU, 1.0), rtol=1e-12, atol=1e-14)
+    assert np.abs(mem(1.0) - W(F, "lecture")).max() > 1e-3  # the printed 1/4 only for lam = 1
+
+
 # --------------------------------------------------------------------------------------
 # invariance
 # --------------------------------------------------------------------------------------
