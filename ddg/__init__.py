@@ -42,6 +42,11 @@ module                           what it holds (chapter)
                                  models, linear elasticity, the membrane and bending limit
                                  densities (Elasticity and plate models; Γ-convergence and
                                  thin limits)
+:mod:`ddg.plates`                finite elements for elastic bodies and plates: plane-strain
+                                 hyperelastic and linear solvers (P2), Kirchhoff (Morley)
+                                 and Reissner–Mindlin plates, the thin-strip bending and
+                                 membrane limits (Elasticity and plate models; Γ-convergence
+                                 and thin limits)
 :mod:`ddg.plotting`              figures (PyVista off screen, interactive plotly views)
 :mod:`ddg.exercises`             the exercise checker
 ===============================  ============================================================
@@ -200,7 +205,7 @@ from .convergence import (
     normal_deviation,
     weak_mean_curvature_error,
 )
-from . import cells, convergence, curvature, datastructures, elasticity, exercises, functions, geometry, io, laplacians, mesh, quality, shapes, subdivision, surfaces  # noqa: E402
+from . import cells, convergence, curvature, datastructures, elasticity, exercises, functions, geometry, io, laplacians, mesh, plates, quality, shapes, subdivision, surfaces  # noqa: E402
 
 __version__ = "0.1.0"
 
@@ -301,6 +306,7 @@ __all__ = [
     "offset_volume_bounds",
     "offset_volume_convex_polytope",
     "offset_volume_monte_carlo",
+    "plates",
     "point_triangle_closest",
     "polygon_area",
     "principal_curvatures",
