@@ -47,6 +47,10 @@ module                           what it holds (chapter)
                                  and Reissner–Mindlin plates, the thin-strip bending and
                                  membrane limits (Elasticity and plate models; Γ-convergence
                                  and thin limits)
+:mod:`ddg.gamma_convergence`     Γ-limits of sequences on a grid (recovery sequences, lsc
+                                 envelopes, minimizers), the Friesecke–James–Müller
+                                 expansion with sympy, the membrane limit and its loss of
+                                 convexity (Γ-convergence and thin limits)
 :mod:`ddg.plotting`              figures (PyVista off screen, interactive plotly views)
 :mod:`ddg.exercises`             the exercise checker
 ===============================  ============================================================
@@ -205,7 +209,7 @@ from .convergence import (
     normal_deviation,
     weak_mean_curvature_error,
 )
-from . import cells, convergence, curvature, datastructures, elasticity, exercises, functions, geometry, io, laplacians, mesh, plates, quality, shapes, subdivision, surfaces  # noqa: E402
+from . import cells, convergence, curvature, datastructures, elasticity, exercises, functions, gamma_convergence, geometry, io, laplacians, mesh, plates, quality, shapes, subdivision, surfaces  # noqa: E402
 
 __version__ = "0.1.0"
 
@@ -266,6 +270,7 @@ __all__ = [
     "face_normals",
     "flip_edges",
     "functions",
+    "gamma_convergence",
     "gaussian_curvature",
     "genus_surface",
     "geometric_splitting",
