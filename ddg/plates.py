@@ -290,11 +290,11 @@ class _Problem:
 
         f = np.zeros(self.basis.N)
         if self.body is not None:
-            X = self.basis.global_coordinates().value
+            X = np.asarray(self.basis.global_coordinates())
             vals = self.body(X.reshape(2, -1), t).reshape(X.shape)
             f += skfem.LinearForm(lambda v, w: dot(w.f, v)).assemble(self.basis, f=vals)
         for fb, vec in self.traction:
-            X = fb.global_coordinates().value
+            X = np.asarray(fb.global_coordinates())
             vals = vec(X.reshape(2, -1), t).reshape(X.shape)
             f += skfem.LinearForm(lambda v, w: dot(w.g, v)).assemble(fb, g=vals)
         return f
@@ -833,7 +833,8 @@ def kirchhoff_plate_deflection(support: str, n: int, *, nu: float = 0.3) -> floa
     0.00406235) or ``"clamped"`` (reference :data:`CLAMPED_SQUARE_DEFLECTION`, 0.00126532).
     The exact plate deflections do not depend on :math:`\nu` (for the clamped plate
     :math:`\int\det\nabla^2w = 0`; the Navier series has :math:`w_{tt} = 0` on the edges);
-    the Morley values do, slightly, for the simply supported plate.
+    the Morley values do, by :math:`O(h^2)` for both supports (elementwise,
+    :math:`\sum_K\int_K\det\nabla^2w_h \ne 0`: the element is nonconforming).
 
     The error of the Morley centre deflection is :math:`O(h^2)`, :math:`h = 1/n`; the
     measured orders and the Richardson extrapolation
