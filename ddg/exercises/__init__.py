@@ -125,6 +125,7 @@ def _load_all() -> None:
         conventions,
         convergence,
         curvature,
+        elasticity,
         functions,
         laplace,
         meshes,
