@@ -91,7 +91,7 @@ Each point is checked in ``tests/test_gamma_convergence.py``.
   :math:`W_{\mathrm{mem}}(A) = \frac{\mu}{2}\operatorname{tr}A + \frac{\lambda}{4}\det A
   - (\frac{\mu}{2} + \frac{\lambda}{4})\ln\det A - \mu - \frac{\lambda}{4}`, the
   ``"lecture"`` density of :mod:`ddg.elasticity` in 2D with :math:`A = F^{\mathsf T}F`
-  (``test_lecture_membrane_density``).
+  (``test_lecture_membrane_density``; :mod:`ddg.elasticity` records the same misprint in §4.4).
 * Def. 4.1 takes :math:`F_j: X\to\mathbb R`; the energies of the chapter take the value
   :math:`+\infty` (off isometries, for :math:`\det F\le0`), so the codomain is
   :math:`\mathbb R\cup\{+\infty\}`. :func:`gamma_limit` accepts ``inf`` values.
