@@ -51,6 +51,69 @@ Navier double series) and :data:`CLAMPED_SQUARE_DEFLECTION` (clamped, Timoshenko
 Woinowsky-Krieger, *Theory of plates and shells*, 2nd ed. 1959, §44 Table 35:
 :math:`0.00126\,qa^4/D`; the six-digit value 0.00126532 is reproduced here by Richardson
 extrapolation of the Morley values, see :func:`kirchhoff_plate_deflection`).
+
+Reissner–Mindlin plates (§4.2)
+------------------------------
+:func:`reissner_mindlin_deflection` — deflection :math:`w` and rotations :math:`\theta`,
+energy :math:`\frac D2\int(1 - \nu)|\varepsilon(\theta)|^2 + \nu(\operatorname{div}\theta)^2
++ \frac{\kappa_sG\delta}{2}\int|\nabla w - \theta|^2 - \int qw` with Reissner's shear
+correction :math:`\kappa_s = 5/6`, clamped square. Plain P1 locks (:func:`locking_curve`:
+:math:`w_{\max}\to0` as :math:`\delta\to0`); P1 deflection with P2 rotations and the shear
+tied to the lowest-order Nédélec space does not, and tends to the Kirchhoff value.
+
+The thin strip (§4.3)
+---------------------
+The plane-strain strip :math:`[0, L]\times[-\delta/2, \delta/2]` is the 3D plate
+:math:`(0, L)\times\mathbb R\times(-\delta/2, \delta/2)` in cylindrical bending or
+stretching, computed with :func:`solve_hyperelastic_2d` on :func:`strip_mesh`:
+
+* :func:`bending_strip_energy` (ends held on the normal segments of an arc of curvature
+  :math:`\kappa`): :math:`E_\delta/\delta^3\to` :func:`cylindrical_bending_limit`
+  :math:`= \frac{L}{24}\frac{4\mu(\lambda + \mu)}{\lambda + 2\mu}\kappa^2`, the
+  Friesecke–James–Müller density of :math:`h = \operatorname{diag}(\kappa, 0)` (the
+  thickness free, the plane-strain direction held: derivation there);
+* :func:`membrane_strip_energy` with the ends pulled apart: :math:`E_\delta/\delta\to`
+  :func:`strip_membrane_limit` :math:`= L\,W_{2D}(s)`; pushed together, the strip buckles
+  and :math:`E_\delta/\delta\to0` although :math:`W_{2D}(s) > 0` (the quasiconvex envelope
+  of Thm 4.2 vanishes on compressions).
+
+Measured orders and tables: ``benchmarks/results/plates.md``.
+
+Where lecture 004 is wrong
+--------------------------
+Each point is checked in ``tests/test_plates.py`` or by the numbers it tests.
+
+* §4.2, the normal stress: Lecture 004 writes
+  :math:`0 = \sigma_{33} = \frac{E}{1 + \nu}(\varepsilon_{33} + \frac{\nu}{1 + \nu}\operatorname{tr}\varepsilon)`;
+  this is wrong because its own §4.1 law has :math:`\frac{\nu}{1 - 2\nu}`. More
+  seriously, it combines :math:`\varepsilon_{33} = 0` (from the ansatz) with (H4)
+  :math:`\sigma_{33} = 0` to conclude :math:`\operatorname{tr}\varepsilon = 0`, hence
+  :math:`\operatorname{div}\theta = 0`: the two are incompatible for a bent plate
+  (:math:`\theta\approx\nabla w` and :math:`\Delta w\ne0`). The usual model lets the fibre
+  stretch, eliminates :math:`\varepsilon_{33}` with :math:`\sigma_{33} = 0` (the plane-stress
+  :math:`\lambda^* = 2\lambda\mu/(\lambda + 2\mu)`) and gets the bending energy
+  :math:`\frac{\delta^3}{24}\int 2\mu|\varepsilon(\theta)|^2 + \lambda^*(\operatorname{div}\theta)^2
+  = \frac D2\int(1 - \nu)|\varepsilon(\theta)|^2 + \nu(\operatorname{div}\theta)^2`, used
+  here; the lecture's :math:`\frac{\delta^3E}{24(1 + \nu)}\int|\varepsilon(\theta)|^2` is
+  its :math:`(1 - \nu)` part only, and the Euler–Lagrange equations that drop
+  :math:`\theta` by :math:`\operatorname{div}\theta = 0` inherit the error.
+* §4.2, the shear term: Lecture 004 writes
+  :math:`\varepsilon:\varepsilon = z^2\varepsilon[\theta]:\varepsilon[\theta] + |D_\xi w - \theta|^2`
+  and so :math:`\frac{\delta E}{2(1 + \nu)}\|D_\xi w - \theta\|^2 = \delta\mu\|\cdot\|^2`;
+  this is wrong because the off-diagonal entries :math:`\frac12(\partial_iw - \theta_i)`
+  appear twice: :math:`\varepsilon:\varepsilon = z^2|\varepsilon[\theta]|^2 + \frac12|\nabla w - \theta|^2`,
+  and the shear energy is :math:`\frac{\delta\mu}{2}\|\nabla w - \theta\|^2` (times
+  :math:`\kappa_s = 5/6` in Reissner's model).
+* §4.2, the bilinear form: Lecture 004 writes :math:`\frac{\delta^3}{2}a(\theta, \theta)`
+  with :math:`a(\theta, \eta) = \frac{E}{2(1 + \nu)}\int\varepsilon[\theta]:\varepsilon[\eta]`;
+  this is wrong because that is :math:`\frac{\delta^3E}{4(1 + \nu)}\int|\varepsilon[\theta]|^2`,
+  six times the line above it: the :math:`\int z^2 = \delta^3/12` is lost
+  (:math:`a` needs :math:`\frac{E}{12(1 + \nu)}`). The load term of its second
+  Euler–Lagrange equation also lost the factor :math:`\delta` of :math:`\delta(f, w)`.
+* The Kirchhoff remark's :math:`\frac{\delta^3E}{24(1 + \nu)}\int|D^2w|^2` is the full
+  Kirchhoff energy only where :math:`\int\det D^2w = 0` (clamped plates); in general the
+  energy is :math:`\frac D2\int(1 - \nu)|D^2w|^2 + \nu(\Delta w)^2`, which is what the
+  Morley computation uses (its values depend on :math:`\nu` by :math:`O(h^2)`).
 """
 
 from __future__ import annotations
@@ -77,6 +140,7 @@ __all__ = [
     "navier_deflection",
     "NewtonIteration",
     "PLATE_SUPPORTS",
+    "PlateSolution",
     "rectangle_mesh",
     "reissner_mindlin_deflection",
     "RM_ELEMENTS",
@@ -527,9 +591,10 @@ def solve_hyperelastic_2d(mesh, model: str, mu: float, lam: float, *, dirichlet,
     load_steps : int
         Number :math:`n \ge 1` of equal load increments.
     tol : float
-        Convergence: :math:`\|r\|_2 \le` ``tol`` :math:`\cdot\max(\|r_0\|_2, \|f_t\|_2)`,
-        where :math:`r_0` is the gradient at the start of the load step (new boundary
-        values, old interior) and :math:`f_t` the external force vector.
+        Convergence: :math:`\|r\|_2 \le` ``tol`` :math:`\cdot\,\rho`, where the force
+        scale :math:`\rho` of the load step is the largest of the gradient at the previous
+        solution under the new loads, :math:`\|K_{ID}\Delta u_D\|_2` (the force of the
+        boundary increment :math:`\Delta u_D`) and the external force :math:`\|f_t\|_2`.
     max_iter : int
         Newton iterations per load step; a step that fails is halved (at most
         ``max_bisections`` times in a row) and retried from the last converged state.
@@ -765,7 +830,10 @@ def navier_deflection(n_terms: int = 200) -> float:
 
 
 @dataclass
-class _PlateSolution:
+class PlateSolution:
+    """Morley solution of :func:`kirchhoff_plate_solution`: DOF vector ``w``, the skfem
+    ``basis`` and ``center_deflection`` :math:`w(1/2, 1/2)`."""
+
     w: np.ndarray
     basis: object
     center_deflection: float
@@ -786,7 +854,7 @@ def kirchhoff_plate_solution(support: str, n: int, *, nu: float = 0.3):
 
     Returns
     -------
-    object with ``w`` (DOF vector), ``basis`` (skfem Morley basis) and
+    PlateSolution with ``w`` (DOF vector), ``basis`` (skfem Morley basis) and
     ``center_deflection`` (:math:`w(1/2, 1/2)`, positive in the direction of the load).
 
     Raises
@@ -822,7 +890,7 @@ def kirchhoff_plate_solution(support: str, n: int, *, nu: float = 0.3):
     D = dofs.nodal["u"] if support == "simply_supported" else dofs.all()
     w = skfem.solve(*skfem.condense(K, f, D=D))
     center = float((basis.probes(np.array([[0.5], [0.5]])) @ w)[0])
-    return _PlateSolution(w, basis, center)
+    return PlateSolution(w, basis, center)
 
 
 def kirchhoff_plate_deflection(support: str, n: int, *, nu: float = 0.3) -> float:
@@ -1169,7 +1237,10 @@ def bending_strip_energy(delta: float, kappa: float, model: str, mu: float, lam:
     (:math:`\varepsilon_{zz} = -\frac{\lambda}{\lambda + 2\mu}\kappa z`), a boundary layer of
     size :math:`\delta` at each end that costs :math:`O(\kappa^2\delta^4)`: the relative error
     is :math:`O(\delta/L)`, and so is that of the mesh, which resolves the layer with a
-    fixed number of cells.
+    fixed number of cells (measured: order 1.0–1.1 at :math:`\delta = L/160`, most of the
+    error the mesh's). For ``"dist_so"``, whose quadratic form has no :math:`\lambda` term,
+    free bending does not change the thickness, there is no layer and the measured order is
+    2.
 
     Parameters
     ----------

@@ -387,15 +387,18 @@ def test_bending_strip_energy_tends_to_the_plate_limit():
     assert abs(scaled[-1] - limit) < 0.05 * abs(scaled[-1] - fixed)
 
 
-@pytest.mark.parametrize("model, mu, lam, kappa", [("lecture", 1.0, 3.0, 2.0),
-                                                   ("dist_so", 1.0, 1.0, 1.0)])
-def test_bending_strip_other_moduli_and_curvature(model, mu, lam, kappa):
+@pytest.mark.parametrize("model, mu, lam, kappa, order", [("lecture", 1.0, 3.0, 2.0, 1.25),
+                                                          ("dist_so", 1.0, 1.0, 1.0, 2.0)])
+def test_bending_strip_other_moduli_and_curvature(model, mu, lam, kappa, order):
+    """lecture: the end layers (the clamped ends stop the Poisson contraction) give order 1
+    (measured 2.5e-2, 1.06e-2: 1.25 on the way down to 1); dist_so has no lam term, no
+    contraction, no layer: order 2 (measured 9.2e-4, 2.3e-4)."""
     limit = plates.cylindrical_bending_limit(kappa, model, mu, lam)
+    deltas = (0.05, 0.025)
     err = [abs(plates.bending_strip_energy(d, kappa, model, mu, lam) / d ** 3 / limit - 1)
-           for d in (0.05, 0.025)]
-    # measured lecture 2.0e-2, 1.1e-2; dist_so 1.2e-3 at 0.025
-    assert err[1] < 0.6 * err[0] or err[1] < 3e-3
-    assert err[1] < 0.015
+           for d in deltas]
+    assert abs(_slope(deltas, err) - order) < 0.3
+    assert err[1] < 1.5 * {"lecture": 1.06e-2, "dist_so": 2.3e-4}[model]
 
 
 def test_membrane_strip_tension_tends_to_w2d():
