@@ -21,6 +21,10 @@ parts:
   - caption: Convergence
     chapters:
       - file: book/convergence
+  - caption: Elastic shells
+    chapters:
+      - file: book/elasticity
+      - file: book/gamma-convergence
   - caption: Back matter
     chapters:
       - file: book/references

@@ -139,7 +139,8 @@ def _load_all() -> None:
 _BOOK_ORDER = ("How to use this book", "Notation and conventions", "Triangle meshes",
                "Normals and local averaging", "Functions on meshes and their gradients",
                "The Laplace–Beltrami operator", "Smooth surfaces", "Discrete curvatures",
-               "Convergence of discrete geometry")
+               "Convergence of discrete geometry", "Elasticity and plate models",
+               "Γ-convergence and thin limits")
 
 
 def list_exercises() -> list[tuple[str, str, str]]:
