@@ -47,13 +47,23 @@ def index_bounds(idx):
 
 @_jit
 def finite_max_abs(x):
-    """``(max |x_t|, all finite)`` of a 1-D float array in one branch-free pass."""
-    m = 0.0
-    nonfinite = 0.0
-    for t in range(x.shape[0]):
-        m = max(m, abs(x[t]))
-        nonfinite += x[t] - x[t]  # 0 for finite numbers, NaN for NaN and +-inf
-    return m, nonfinite == 0.0
+    """``(max |x_t|, all finite)`` of a C-contiguous 1-D float64 array in one pass.
+
+    On the bit patterns: with the sign bit cleared, the patterns of non-negative
+    doubles are ordered as the numbers are, and those of NaN and +-inf are the largest
+    (all exponent bits set), so an integer maximum finds both answers at once. Integer
+    maxima can be reordered freely, so the loop is vectorized (a float maximum and a NaN
+    test per entry cannot be: about seven times slower).
+    """
+    u = x.view(np.uint64)
+    magnitude = np.uint64(0x7FFFFFFFFFFFFFFF)
+    hi = np.uint64(0)
+    for t in range(u.shape[0]):
+        hi = max(hi, u[t] & magnitude)
+    finite = hi < np.uint64(0x7FF0000000000000)  # exponent bits not all set
+    m = np.empty(1, dtype=np.uint64)
+    m[0] = hi
+    return m.view(np.float64)[0], finite
 
 
 @_jit
@@ -111,50 +121,57 @@ def face_kernel(V, F, lo, hi, unit, dbl, cross, dots, sqlen):
 
 
 @_jit
-def _normal_and_weights(V, F, f, mode):
-    """Normal term and corner weights of face ``f`` for the vertex normals.
-
-    Returns ``(ok, nx, ny, nz, w0, w1, w2)``: ``ok`` is False for a face of zero (or
-    non-finite) area. ``mode`` 0: unit normal, weights 1; 1: the cross product (``2|T|``
-    times the normal), weights 1; 2: unit normal, the corner angles as weights.
-    """
-    ax, ay, az, bx, by, bz, nx, ny, nz = _edges_and_cross(V, F, f)
-    d = math.sqrt(nx * nx + ny * ny + nz * nz)
-    if not d > 0.0:
-        return False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-    w0 = w1 = w2 = 1.0
-    if mode != 1:
-        nx /= d
-        ny /= d
-        nz /= d
-    if mode == 2:
-        ex, ey, ez = bx - ax, by - ay, bz - az
-        w0 = math.atan2(d, ax * bx + ay * by + az * bz)
-        w1 = math.atan2(d, -(ax * ex + ay * ey + az * ez))
-        w2 = math.atan2(d, bx * ex + by * ey + bz * ez)
-    return True, nx, ny, nz, w0, w1, w2
-
-
-@_jit
 def vertex_normal_sums(V, F, mode, out):
     """``out[v] = sum over faces T at v of alpha_T n_T`` for :func:`ddg.vertex_normals`.
 
-    ``mode`` 0: :math:`\\alpha_T = 1`; 1: :math:`\\alpha_T = 2|T|` (the cross product itself;
-    the factor 2 cancels on normalizing); 2: the angle of ``T`` at ``v``. ``out`` (n, 3) must
-    be zero on entry. Returns the number of faces with zero (or non-finite) area, which are
-    skipped; the caller raises on any.
+    ``mode`` 0: :math:`\\alpha_T = 1`, ``n_T`` the unit normal; 1: :math:`\\alpha_T = 2|T|`
+    (the cross product itself; the factor 2 cancels on normalizing); 2: the angle of ``T``
+    at ``v``, ``n_T`` the unit normal. ``out`` (n, 3) must be zero on entry. Returns the
+    number of faces with zero (or non-finite) area, which are skipped; the caller raises
+    on any.
     """
     bad = 0
     for f in range(F.shape[0]):
-        ok, nx, ny, nz, w0, w1, w2 = _normal_and_weights(V, F, f, mode)
-        if not ok:
+        # written out face by face and corner by corner: through a helper returning the
+        # terms and a loop over (corner, weight) pairs this compiles to code about half
+        # as fast
+        i, j, k = F[f, 0], F[f, 1], F[f, 2]
+        xi, yi, zi = V[i, 0], V[i, 1], V[i, 2]
+        ax, ay, az = V[j, 0] - xi, V[j, 1] - yi, V[j, 2] - zi
+        bx, by, bz = V[k, 0] - xi, V[k, 1] - yi, V[k, 2] - zi
+        nx, ny, nz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+        d = math.sqrt(nx * nx + ny * ny + nz * nz)
+        if not d > 0.0:
             bad += 1
             continue
-        for c, w in ((0, w0), (1, w1), (2, w2)):
-            v = F[f, c]
-            out[v, 0] += w * nx
-            out[v, 1] += w * ny
-            out[v, 2] += w * nz
+        if mode != 1:
+            nx /= d
+            ny /= d
+            nz /= d
+        if mode == 2:
+            ex, ey, ez = bx - ax, by - ay, bz - az
+            w0 = math.atan2(d, ax * bx + ay * by + az * bz)
+            w1 = math.atan2(d, -(ax * ex + ay * ey + az * ez))
+            w2 = math.atan2(d, bx * ex + by * ey + bz * ez)
+            out[i, 0] += w0 * nx
+            out[i, 1] += w0 * ny
+            out[i, 2] += w0 * nz
+            out[j, 0] += w1 * nx
+            out[j, 1] += w1 * ny
+            out[j, 2] += w1 * nz
+            out[k, 0] += w2 * nx
+            out[k, 1] += w2 * ny
+            out[k, 2] += w2 * nz
+        else:  # weight 1: adding w * n would add the same numbers
+            out[i, 0] += nx
+            out[i, 1] += ny
+            out[i, 2] += nz
+            out[j, 0] += nx
+            out[j, 1] += ny
+            out[j, 2] += nz
+            out[k, 0] += nx
+            out[k, 1] += ny
+            out[k, 2] += nz
     return bad
 
 
@@ -168,14 +185,29 @@ def vertex_normal_terms(V, F, lo, hi, mode, N, W):
     """
     bad = 0
     for f in range(lo, hi):
-        ok, nx, ny, nz, w0, w1, w2 = _normal_and_weights(V, F, f, mode)
-        if not ok:
+        i, j, k = F[f, 0], F[f, 1], F[f, 2]  # written out, as in vertex_normal_sums
+        xi, yi, zi = V[i, 0], V[i, 1], V[i, 2]
+        ax, ay, az = V[j, 0] - xi, V[j, 1] - yi, V[j, 2] - zi
+        bx, by, bz = V[k, 0] - xi, V[k, 1] - yi, V[k, 2] - zi
+        nx, ny, nz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+        d = math.sqrt(nx * nx + ny * ny + nz * nz)
+        if not d > 0.0:
             bad += 1
             N[f, 0] = N[f, 1] = N[f, 2] = 0.0
             W[f, 0] = W[f, 1] = W[f, 2] = 0.0
             continue
+        if mode != 1:
+            nx /= d
+            ny /= d
+            nz /= d
         N[f, 0], N[f, 1], N[f, 2] = nx, ny, nz
-        W[f, 0], W[f, 1], W[f, 2] = w0, w1, w2
+        if mode == 2:
+            ex, ey, ez = bx - ax, by - ay, bz - az
+            W[f, 0] = math.atan2(d, ax * bx + ay * by + az * bz)
+            W[f, 1] = math.atan2(d, -(ax * ex + ay * ey + az * ez))
+            W[f, 2] = math.atan2(d, bx * ex + by * ey + bz * ez)
+        else:
+            W[f, 0] = W[f, 1] = W[f, 2] = 1.0
     return bad
 
 
@@ -298,9 +330,14 @@ def cotan_csr(F, cot, n):
 @_jit
 def equal_faces(a, b):
     """Whether the 1-D integer arrays ``a`` and ``b`` (equal lengths, any integer types)
-    hold the same numbers; stops at the first difference."""
-    for t in range(a.shape[0]):
-        if a[t] != b[t]:
+    hold the same numbers; stops at the end of the block of 4096 entries holding the first
+    difference (a branch-free loop within each block, which the compiler vectorizes)."""
+    size = a.shape[0]
+    for lo in range(0, size, 4096):
+        differ = False
+        for t in range(lo, min(lo + 4096, size)):
+            differ |= a[t] != b[t]
+        if differ:
             return False
     return True
 
