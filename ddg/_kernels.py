@@ -352,7 +352,7 @@ def _find(keys, lo, hi, x):
 
 
 @_jit
-def connectivity_defect(F, n, tip, org):
+def connectivity_defect(F, n, corner):
     """0 if ``F`` (indices in range) is an oriented manifold mesh using all ``n`` vertices.
 
     Otherwise the first defect found: 1 a face with a repeated index, 2 an edge traversed
@@ -361,49 +361,54 @@ def connectivity_defect(F, n, tip, org):
     conditions :class:`ddg.Topology` checks, in one pass over the corners grouped by
     vertex. At vertex ``v`` every face contributes its outgoing halfedge ``v -> t`` and its
     incoming one ``o -> v``; the next face of the fan is the one whose ``o`` is this ``t``.
-    ``tip`` and ``org`` are scratch arrays of ``3 m`` integers (int32 when ``n < 2**31``).
+    ``corner`` is a scratch array of ``3 m`` integers (int32 when ``3 m < 2**31``): the
+    corners ``3 f + c``, grouped by vertex; the ``t`` and ``o`` of one vertex at a time
+    are copied to two small buffers.
     """
     m = F.shape[0]
-    ptr = np.zeros(n + 1, dtype=np.int64)
+    # ptr[v + 1] counts, then (prefix sums) starts; filling moves it to the end of v,
+    # which is where v + 1 starts: one array instead of a pointer and a fill cursor
+    ptr = np.zeros(n + 2, dtype=np.int64)
     for f in range(m):
         a, b, c = F[f, 0], F[f, 1], F[f, 2]
         if a == b or b == c or c == a:
             return 1
-        ptr[a + 1] += 1
-        ptr[b + 1] += 1
-        ptr[c + 1] += 1
+        ptr[a + 2] += 1
+        ptr[b + 2] += 1
+        ptr[c + 2] += 1
+    most = 0
     for v in range(n):
-        if ptr[v + 1] == 0:
+        if ptr[v + 2] == 0:
             return 4
-        ptr[v + 1] += ptr[v]
-    fill = ptr[:n].copy()
+        most = max(most, ptr[v + 2])
+        ptr[v + 2] += ptr[v + 1]
     for f in range(m):
-        a, b, c = F[f, 0], F[f, 1], F[f, 2]
-        p = fill[a]
-        fill[a] = p + 1
-        tip[p] = b
-        org[p] = c
-        p = fill[b]
-        fill[b] = p + 1
-        tip[p] = c
-        org[p] = a
-        p = fill[c]
-        fill[c] = p + 1
-        tip[p] = a
-        org[p] = b
+        for c in range(3):
+            v = F[f, c]
+            p = ptr[v + 1]
+            ptr[v + 1] = p + 1
+            corner[p] = 3 * f + c
+    tip = np.empty(most, dtype=np.int64)
+    org = np.empty(most, dtype=np.int64)
     for v in range(n):
         s, e = ptr[v], ptr[v + 1]
         d = e - s
+        for p in range(d):
+            h = corner[s + p]
+            f = h // 3
+            c = h - 3 * f
+            tip[p] = F[f, c + 1 if c < 2 else 0]
+            org[p] = F[f, c - 1 if c > 0 else 2]
         if d > 24:  # high valence: sort instead of scanning
-            ts = np.sort(tip[s:e])
-            os_ = np.argsort(org[s:e])
-            ok = org[s:e][os_]
+            ts = np.sort(tip[:d])
+            os_ = np.argsort(org[:d])
+            ok = org[:d][os_]
             for p in range(1, d):
                 if ts[p] == ts[p - 1] or ok[p] == ok[p - 1]:
                     return 2
             starts = 0
-            start = s
-            for p in range(s, e):
+            start = 0
+            for p in range(d):
                 q = np.searchsorted(ts, org[p])
                 if q == d or ts[q] != org[p]:
                     starts += 1
@@ -416,22 +421,22 @@ def connectivity_defect(F, n, tip, org):
                 q = np.searchsorted(ok, tip[cur])
                 if q == d or ok[q] != tip[cur]:
                     break
-                cur = s + os_[q]
+                cur = os_[q]
                 if cur == start:
                     break
                 count += 1
             if count != d:
                 return 3
             continue
-        for p in range(s + 1, e):
+        for p in range(1, d):
             tp, op = tip[p], org[p]
-            for q in range(s, p):
+            for q in range(p):
                 if tip[q] == tp or org[q] == op:
                     return 2
         starts = 0
-        start = s
-        for p in range(s, e):
-            if _find(tip, s, e, org[p]) < 0:
+        start = 0
+        for p in range(d):
+            if _find(tip, 0, d, org[p]) < 0:
                 starts += 1
                 start = p
         if starts > 1:
@@ -439,7 +444,7 @@ def connectivity_defect(F, n, tip, org):
         count = 1
         cur = start
         while count <= d:
-            nxt = _find(org, s, e, tip[cur])
+            nxt = _find(org, 0, d, tip[cur])
             if nxt < 0 or nxt == start:
                 break
             cur = nxt

@@ -605,9 +605,10 @@ def check_connectivity(F, n_vertices: int) -> np.ndarray:
                 _CHECKED.insert(0, _CHECKED.pop(k))
                 return F
     small = n < 2**31
-    tip = np.empty(F.size, dtype=np.int32 if small else np.int64)
-    org = np.empty_like(tip)
-    if _kernels.connectivity_defect(F, n, tip, org):
+    corner = np.empty(F.size, dtype=np.int32 if F.size < 2**31 else np.int64)
+    defect = _kernels.connectivity_defect(F, n, corner)
+    del corner  # scratch: freed before the copy below is made
+    if defect:
         Topology(F, n)  # raises, naming the offending elements
         raise MeshError("not an oriented manifold mesh")  # pragma: no cover - both checks agree
     if F.nbytes <= _CHECKED_BYTES:

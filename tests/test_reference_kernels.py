@@ -284,7 +284,9 @@ def test_index_bounds_equal_faces_and_finite_max_abs():
 
 def _defect(F, n):
     F = np.ascontiguousarray(F, dtype=np.int64)
-    return _kernels.connectivity_defect(F, n, np.empty(F.size, np.int64), np.empty(F.size, np.int64))
+    code = _kernels.connectivity_defect(F, n, np.empty(F.size, np.int64))
+    assert _kernels.connectivity_defect(F, n, np.empty(F.size, np.int32)) == code  # the int32 scratch
+    return code
 
 
 def _fan(k, lift=0.0):
