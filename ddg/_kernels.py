@@ -452,3 +452,211 @@ def connectivity_defect(F, n, corner):
         if count != d:
             return 3
     return 0
+
+
+@_jit
+def topology_arrays(F, n):
+    """The connectivity of :class:`ddg.Topology`, in one sweep over the vertices.
+
+    Halfedge ``h = 3 f + c`` runs from ``F[f, (c + 1) % 3]`` to ``F[f, (c + 2) % 3]``. The
+    corners are grouped by vertex (a counting sort, in face order). At vertex ``v`` the
+    corner of face ``f`` carries the outgoing halfedge ``v -> t`` and the incoming one
+    ``o -> v``; grouped by the other vertex ``w`` (``t`` or ``o``), they give every edge
+    ``(v, w)`` with both its halfedges (``w > v``: the edges are numbered in the order of
+    ``(i, j)``, ``i < j``), the twins, and the fan: the ccw successor ``twin(prev(h))`` of
+    ``v -> t`` is the outgoing halfedge ``v -> o`` of the same vertex. Everything is read
+    from the corners of one vertex at a time, so no pass chases pointers through the mesh.
+
+    Returns ``(status, edges, face_edges, edge_faces, edge_flaps, edge_flap_corners,
+    is_boundary_edge, halfedge_origin, halfedge_twin, vertex_halfedge, ring_ptr,
+    ring_he)`` with the shapes and meanings of the :class:`ddg.Topology` attributes
+    (``face_edges`` flat, of length ``3 m``; ``ring_ptr``, ``ring_he`` the CSR arrays of the
+    outgoing halfedges of every vertex in fan order, from ``vertex_halfedge``). ``status``
+    is 0 for an oriented manifold mesh using every vertex; otherwise the first of these
+    defects (and the arrays are meaningless): 1 a face with a repeated index, 2 an edge
+    with more than two halfedges, 3 an edge whose two halfedges run the same way, 4 an
+    unreferenced vertex, 5 a vertex whose fan walk does not reach all its faces. The
+    per-edge arrays are views of the first ``n_e`` rows of buffers of ``3 m`` rows (rows
+    never written take no memory).
+    """
+    m = F.shape[0]
+    nh = 3 * m
+    for f in range(m):
+        a, b, c = F[f, 0], F[f, 1], F[f, 2]
+        if a == b or b == c or c == a:
+            return _no_topology(1)
+    origin = np.empty(nh, dtype=np.int64)
+    for f in range(m):
+        origin[3 * f], origin[3 * f + 1], origin[3 * f + 2] = F[f, 1], F[f, 2], F[f, 0]
+    # corners grouped by vertex: ptr[v + 1] counts, then starts; filling moves it on to
+    # the end of v, where v + 1 starts
+    ptr = np.zeros(n + 2, dtype=np.int64)
+    for f in range(m):
+        ptr[F[f, 0] + 2] += 1
+        ptr[F[f, 1] + 2] += 1
+        ptr[F[f, 2] + 2] += 1
+    unreferenced = False
+    most = 1
+    for v in range(n):
+        d = ptr[v + 2]
+        if d == 0:
+            unreferenced = True
+        most = max(most, d)
+        ptr[v + 2] += ptr[v + 1]
+    corner = np.empty(nh, dtype=np.int64)
+    for f in range(m):
+        for c in range(3):
+            v = F[f, c]
+            p = ptr[v + 1]
+            corner[p] = 3 * f + c
+            ptr[v + 1] = p + 1
+    ptr = ptr[:n + 1]
+    # outputs; per-edge buffers for at most 3 m edges
+    edges = np.empty((nh, 2), dtype=np.int64)
+    efaces = np.empty((nh, 2), dtype=np.int64)
+    ecorner = np.empty((nh, 2), dtype=np.int64)
+    flaps = np.empty((nh, 4), dtype=np.int64)
+    boundary = np.empty(nh, dtype=np.bool_)
+    he_edge = np.empty(nh, dtype=np.int64)
+    twin = np.empty(nh, dtype=np.int64)
+    vh = np.empty(n, dtype=np.int64)
+    ring_he = np.empty(nh, dtype=np.int64)
+    # per-vertex buffers: corner p has face fc[p], corner index cc[p], tip t[p], origin
+    # o[p]; key[] holds (w, p, incoming) packed, sorted by w
+    fc = np.empty(most, dtype=np.int64)
+    cc = np.empty(most, dtype=np.int64)
+    tp = np.empty(most, dtype=np.int64)
+    op = np.empty(most, dtype=np.int64)
+    succ = np.empty(most, dtype=np.int64)
+    bnd = np.empty(most, dtype=np.bool_)
+    key = np.empty(2 * most, dtype=np.int64)
+    pb = 1  # key = (w << (pb + 1)) | (p << 1) | incoming: shifts, no divisions
+    while (1 << pb) < most:
+        pb += 1
+    pmask = (1 << pb) - 1
+    many = False
+    same = False
+    fan = False
+    n_e = 0
+    for v in range(n):
+        s = ptr[v]
+        d = ptr[v + 1] - s
+        if d == 0:
+            continue
+        for p in range(d):
+            h = corner[s + p]
+            f = h // 3
+            c = h - 3 * f
+            fc[p] = f
+            cc[p] = c
+            tp[p] = F[f, c + 1 if c < 2 else 0]
+            op[p] = F[f, c - 1 if c > 0 else 2]
+            key[2 * p] = (tp[p] << (pb + 1)) | (p << 1)      # outgoing v -> t
+            key[2 * p + 1] = (op[p] << (pb + 1)) | (p << 1) | 1  # incoming o -> v
+            succ[p] = -1
+            bnd[p] = True
+        k2 = 2 * d
+        if k2 > 32:
+            key[:k2] = np.sort(key[:k2])
+        else:
+            for p in range(1, k2):
+                x = key[p]
+                q = p - 1
+                while q >= 0 and key[q] > x:
+                    key[q + 1] = key[q]
+                    q -= 1
+                key[q + 1] = x
+        r = 0
+        while r < k2:
+            w = key[r] >> (pb + 1)
+            q = r + 1
+            while q < k2 and (key[q] >> (pb + 1)) == w:
+                q += 1
+            n_out = 0
+            n_in = 0
+            p_out = -1
+            p_in = -1
+            for t in range(r, q):
+                x = key[t]
+                if x & 1:
+                    n_in += 1
+                    p_in = (x >> 1) & pmask
+                else:
+                    n_out += 1
+                    p_out = (x >> 1) & pmask
+            if n_out + n_in > 2:
+                many = True
+            elif n_out == 2 or n_in == 2:
+                same = True
+            if n_out == 1 and n_in == 1:
+                succ[p_in] = p_out  # twin(o -> v) = v -> o is the successor
+                bnd[p_out] = False
+            if w > v:  # the edge (v, w); its forward halfedge leaves v
+                e = n_e
+                n_e += 1
+                edges[e, 0], edges[e, 1] = v, w
+                flaps[e, 0], flaps[e, 1] = v, w
+                h_out = -1
+                h_in = -1
+                if p_out >= 0:  # v -> w, opposite corner c + 2 (vertex o)
+                    f, c = fc[p_out], cc[p_out]
+                    h_out = 3 * f + (c + 2) % 3
+                    efaces[e, 0], ecorner[e, 0], flaps[e, 2] = f, (c + 2) % 3, op[p_out]
+                    he_edge[h_out] = e
+                else:
+                    efaces[e, 0] = ecorner[e, 0] = flaps[e, 2] = -1
+                if p_in >= 0:  # w -> v, opposite corner c + 1 (vertex t)
+                    f, c = fc[p_in], cc[p_in]
+                    h_in = 3 * f + (c + 1) % 3
+                    efaces[e, 1], ecorner[e, 1], flaps[e, 3] = f, (c + 1) % 3, tp[p_in]
+                    he_edge[h_in] = e
+                else:
+                    efaces[e, 1] = ecorner[e, 1] = flaps[e, 3] = -1
+                if h_out >= 0:
+                    twin[h_out] = h_in
+                if h_in >= 0:
+                    twin[h_in] = h_out
+                boundary[e] = h_out < 0 or h_in < 0
+            r = q
+        # vertex_halfedge: the outgoing boundary halfedge if there is one (the last),
+        # else that of the corner in the last column, the last face (as Topology sets it)
+        start = -1
+        for p in range(d):
+            if bnd[p]:
+                if start < 0 or fc[p] * 3 + (cc[p] + 2) % 3 > fc[start] * 3 + (cc[start] + 2) % 3:
+                    start = p
+        if start < 0:
+            start = 0
+            for p in range(1, d):
+                if cc[p] > cc[start] or (cc[p] == cc[start] and fc[p] > fc[start]):
+                    start = p
+        vh[v] = 3 * fc[start] + (cc[start] + 2) % 3
+        cur = start
+        k = 0
+        while k < d:
+            ring_he[s + k] = 3 * fc[cur] + (cc[cur] + 2) % 3
+            k += 1
+            cur = succ[cur]
+            if cur < 0 or cur == start:
+                break
+        if k != d:
+            fan = True
+    if many:
+        return _no_topology(2)
+    if same:
+        return _no_topology(3)
+    if unreferenced:
+        return _no_topology(4)
+    if fan:
+        return _no_topology(5)
+    return (0, edges[:n_e], he_edge, efaces[:n_e], flaps[:n_e], ecorner[:n_e], boundary[:n_e],
+            origin, twin, vh, ptr, ring_he)
+
+
+@_jit
+def _no_topology(status):
+    """The return value of :func:`topology_arrays` for a mesh with a defect."""
+    e2 = np.empty((0, 2), dtype=np.int64)
+    e1 = np.empty(0, dtype=np.int64)
+    return (status, e2, e1, e2, np.empty((0, 4), dtype=np.int64), e2, np.empty(0, dtype=np.bool_),
+            e1, e1, e1, e1, e1)

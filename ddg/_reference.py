@@ -51,6 +51,7 @@ __all__ = [
     "index_bounds",
     "normalize_rows",
     "scaled_face_areas",
+    "topology_arrays",
     "triangle_upper_bounds",
     "vertex_normal_gather",
     "vertex_normal_sums",
@@ -397,6 +398,40 @@ def connectivity_defect(F, n):
     if first.size == 0:
         return 0
     return 2 if defect2[first[0]] else 3
+
+
+def topology_arrays(F, n):
+    r"""The connectivity of :class:`ddg.Topology` with whole-array NumPy.
+
+    The halfedges are grouped by undirected edge with one sort of the keys
+    :math:`(\min, \max)` of their endpoints (``ddg.mesh._group_halfedges``), the fans are
+    walked for all vertices at once (``ddg.mesh._vertex_fans``): the NumPy construction
+    of ``ddg.mesh._topology_numpy``, which also writes the error messages.
+
+    Parameters
+    ----------
+    F : (m, 3) int array, indices in ``0 .. n-1``
+    n : int
+
+    Returns
+    -------
+    tuple
+        ``(status, edges, face_edges, edge_faces, edge_flaps, edge_flap_corners,
+        is_boundary_edge, halfedge_origin, halfedge_twin, vertex_halfedge, ring_ptr,
+        ring_he)`` as the kernel returns them; on a mesh with a defect only ``(status,)``,
+        with the kernel's codes (1 repeated index, 2 non-manifold edge, 3 inconsistent
+        orientation, 4 unreferenced vertex, 5 non-manifold vertex).
+    """
+    from .errors import MeshError
+    from .mesh import _topology_numpy
+
+    codes = ("repeated vertex index", "non-manifold edges", "inconsistently oriented",
+             "unreferenced vertices", "non-manifold vertices")
+    try:
+        arrays = _topology_numpy(np.ascontiguousarray(F, dtype=np.int64), n)
+    except MeshError as err:
+        return (1 + next(k for k, text in enumerate(codes) if text in str(err)),)
+    return (0, *arrays)
 
 
 # --------------------------------------------------------------------------------------

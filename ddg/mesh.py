@@ -630,6 +630,76 @@ def _readonly(a: np.ndarray) -> np.ndarray:
     return v
 
 
+def _topology_numpy(F: np.ndarray, n: int):
+    """The arrays of :class:`Topology` (as :func:`ddg._kernels.topology_arrays` returns
+    them, without the status) with whole-array NumPy, raising the :class:`MeshError` of
+    the first defect; ``F`` a C-contiguous int64 array with indices in range.
+    """
+    m = F.shape[0]
+    repeated = (F[:, 0] == F[:, 1]) | (F[:, 1] == F[:, 2]) | (F[:, 2] == F[:, 0])
+    if repeated.any():
+        raise MeshError(f"degenerate faces (a repeated vertex index): {_listing(np.flatnonzero(repeated))}")
+    origin, tip, order, he_edge, starts, counts = _group_halfedges(F, n)
+    n_e = starts.size
+    first_he = order[starts]
+    o1, t1 = origin[first_he], tip[first_he]
+    edges = np.empty((n_e, 2), dtype=np.int64)
+    np.minimum(o1, t1, out=edges[:, 0])
+    np.maximum(o1, t1, out=edges[:, 1])
+    if counts.max() > 2:
+        raise MeshError(f"non-manifold edges (more than two faces) at vertices {_listing(edges[counts > 2])}")
+    # pairs of halfedges on interior edges; column 0 runs lo -> hi, column 1 hi -> lo
+    two = counts == 2
+    ha = first_he[two]
+    hb = order[starts[two] + 1]
+    fwd = origin < tip
+    a_fwd = fwd[ha]
+    same = a_fwd == fwd[hb]
+    if same.any():
+        raise MeshError(
+            f"inconsistently oriented faces across edges {_listing(edges[two][same])} "
+            "(two faces traverse each of them in the same direction)"
+        )
+    twin = np.full(3 * m, -1, dtype=np.int64)
+    twin[ha] = hb
+    twin[hb] = ha
+    edge_he = np.full((n_e, 2), -1, dtype=np.int64)
+    edge_he[two, 0] = np.where(a_fwd, ha, hb)
+    edge_he[two, 1] = np.where(a_fwd, hb, ha)
+    one = ~two
+    hs = first_he[one]
+    s_fwd = fwd[hs]
+    edge_he[one, 0] = np.where(s_fwd, hs, -1)
+    edge_he[one, 1] = np.where(s_fwd, -1, hs)
+    deg = np.bincount(F.reshape(-1), minlength=n)
+    if not deg.all():
+        raise MeshError(f"unreferenced vertices: {_listing(np.flatnonzero(deg == 0))} "
+                        f"(drop them with ddg.remove_unreferenced_vertices(V, F), which "
+                        f"also returns the map from old to new vertex indices)")
+    # one outgoing halfedge per vertex; boundary vertices take their boundary one
+    vh = np.empty(n, dtype=np.int64)
+    base = 3 * np.arange(m)
+    vh[F[:, 0]] = base + 2  # halfedge 3f + 2 runs F[f, 0] -> F[f, 1]
+    vh[F[:, 1]] = base
+    vh[F[:, 2]] = base + 1
+    bnd = np.flatnonzero(twin < 0)
+    vh[origin[bnd]] = bnd
+    ptr, ring_he, reached = _vertex_fans(n, deg, twin, vh)
+    if (reached != deg).any():
+        bad = np.flatnonzero(reached != deg)
+        raise MeshError(f"non-manifold vertices (more than one fan of faces): {_listing(bad)}")
+
+    has = edge_he >= 0
+    efaces = np.where(has, edge_he // 3, -1)
+    ecorner = np.where(has, edge_he % 3, -1)
+    flat = F.reshape(-1)
+    flaps = np.empty((n_e, 4), dtype=np.int64)
+    flaps[:, :2] = edges
+    flaps[:, 2] = np.where(has[:, 0], flat[np.maximum(edge_he[:, 0], 0)], -1)
+    flaps[:, 3] = np.where(has[:, 1], flat[np.maximum(edge_he[:, 1], 0)], -1)
+    return (edges, he_edge, efaces, flaps, ecorner, ~two, origin, twin, vh, ptr, ring_he)
+
+
 class Topology:
     """Connectivity of an oriented manifold triangle mesh, computed once from ``F``.
 
@@ -702,67 +772,12 @@ class Topology:
         F = np.array(as_faces(F, n_vertices), dtype=np.int64, order="C", copy=True)
         n = int(F.max()) + 1 if n_vertices is None else int(n_vertices)
         m = F.shape[0]
-        repeated = (F[:, 0] == F[:, 1]) | (F[:, 1] == F[:, 2]) | (F[:, 2] == F[:, 0])
-        if repeated.any():
-            raise MeshError(f"degenerate faces (a repeated vertex index): {_listing(np.flatnonzero(repeated))}")
-        origin, tip, order, he_edge, starts, counts = _group_halfedges(F, n)
-        n_e = starts.size
-        first_he = order[starts]
-        o1, t1 = origin[first_he], tip[first_he]
-        edges = np.empty((n_e, 2), dtype=np.int64)
-        np.minimum(o1, t1, out=edges[:, 0])
-        np.maximum(o1, t1, out=edges[:, 1])
-        if counts.max() > 2:
-            raise MeshError(f"non-manifold edges (more than two faces) at vertices {_listing(edges[counts > 2])}")
-        # pairs of halfedges on interior edges; column 0 runs lo -> hi, column 1 hi -> lo
-        two = counts == 2
-        ha = first_he[two]
-        hb = order[starts[two] + 1]
-        fwd = origin < tip
-        a_fwd = fwd[ha]
-        same = a_fwd == fwd[hb]
-        if same.any():
-            raise MeshError(
-                f"inconsistently oriented faces across edges {_listing(edges[two][same])} "
-                "(two faces traverse each of them in the same direction)"
-            )
-        twin = np.full(3 * m, -1, dtype=np.int64)
-        twin[ha] = hb
-        twin[hb] = ha
-        edge_he = np.full((n_e, 2), -1, dtype=np.int64)
-        edge_he[two, 0] = np.where(a_fwd, ha, hb)
-        edge_he[two, 1] = np.where(a_fwd, hb, ha)
-        one = ~two
-        hs = first_he[one]
-        s_fwd = fwd[hs]
-        edge_he[one, 0] = np.where(s_fwd, hs, -1)
-        edge_he[one, 1] = np.where(s_fwd, -1, hs)
-        deg = np.bincount(F.reshape(-1), minlength=n)
-        if not deg.all():
-            raise MeshError(f"unreferenced vertices: {_listing(np.flatnonzero(deg == 0))} "
-                            f"(drop them with ddg.remove_unreferenced_vertices(V, F), which "
-                            f"also returns the map from old to new vertex indices)")
-        # one outgoing halfedge per vertex; boundary vertices take their boundary one
-        vh = np.empty(n, dtype=np.int64)
-        base = 3 * np.arange(m)
-        vh[F[:, 0]] = base + 2  # halfedge 3f + 2 runs F[f, 0] -> F[f, 1]
-        vh[F[:, 1]] = base
-        vh[F[:, 2]] = base + 1
-        bnd = np.flatnonzero(twin < 0)
-        vh[origin[bnd]] = bnd
-        ptr, ring_he, reached = _vertex_fans(n, deg, twin, vh)
-        if (reached != deg).any():
-            bad = np.flatnonzero(reached != deg)
-            raise MeshError(f"non-manifold vertices (more than one fan of faces): {_listing(bad)}")
-
-        has = edge_he >= 0
-        efaces = np.where(has, edge_he // 3, -1)
-        ecorner = np.where(has, edge_he % 3, -1)
-        flat = F.reshape(-1)
-        flaps = np.empty((n_e, 4), dtype=np.int64)
-        flaps[:, :2] = edges
-        flaps[:, 2] = np.where(has[:, 0], flat[np.maximum(edge_he[:, 0], 0)], -1)
-        flaps[:, 3] = np.where(has[:, 1], flat[np.maximum(edge_he[:, 1], 0)], -1)
+        (status, edges, he_edge, efaces, flaps, ecorner, boundary, origin, twin, vh, ptr,
+         ring_he) = _kernels.topology_arrays(F, n)
+        if status:
+            _topology_numpy(F, n)  # raises, naming the offending elements
+            raise MeshError("not an oriented manifold mesh")  # pragma: no cover - both agree
+        n_e = edges.shape[0]
         ro = _readonly
         set_ = object.__setattr__
         set_(self, "_frozen", False)
@@ -776,7 +791,7 @@ class Topology:
         set_(self, "edge_faces", ro(efaces))
         set_(self, "edge_flaps", ro(flaps))
         set_(self, "edge_flap_corners", ro(ecorner))
-        set_(self, "is_boundary_edge", ro(~two))
+        set_(self, "is_boundary_edge", ro(boundary))
         set_(self, "halfedge_origin", ro(origin))
         set_(self, "halfedge_twin", ro(twin))
         set_(self, "halfedge_edge", ro(he_edge))

@@ -289,6 +289,52 @@ def _defect(F, n):
     return code
 
 
+_TOPOLOGY_MESHES = [mesh for mesh in UNIT_SCALE] + [("icosphere5", *ddg.icosphere(5)),
+                                                     ("octahedron", *ddg.octahedron())]
+
+
+@pytest.mark.parametrize("name, V, F", _TOPOLOGY_MESHES, ids=[m[0] for m in _TOPOLOGY_MESHES])
+def test_topology_arrays(name, V, F):
+    F = np.ascontiguousarray(F, dtype=np.int64)
+    got = _kernels.topology_arrays(F, len(V))
+    want = ref.topology_arrays(F, len(V))
+    assert got[0] == want[0] == 0
+    for a, b in zip(got[1:], want[1:]):
+        assert a.dtype == b.dtype and np.array_equal(a, b)
+
+
+@pytest.mark.parametrize("name, V, F", UNIT_SCALE, ids=[m[0] for m in UNIT_SCALE])
+def test_topology_arrays_on_damaged_meshes(name, V, F):
+    """Faces flipped, removed, doubled, vertices merged or dropped: the same first defect."""
+    n = len(V)
+    rng = np.random.default_rng(12)
+    seen = set()
+    for trial in range(50):
+        G = np.ascontiguousarray(F, dtype=np.int64).copy()
+        kind = trial % 5
+        size = n
+        if kind == 0:
+            f = rng.integers(0, len(G), rng.integers(1, 4))
+            G[f] = G[f, ::-1]
+        elif kind == 1:
+            G = np.delete(G, rng.integers(0, len(G), rng.integers(1, 6)), axis=0)
+        elif kind == 2:
+            G = np.vstack([G, G[rng.integers(0, len(G), 1)][:, [1, 2, 0]]])
+        elif kind == 3:  # vertex a merged into b, and removed
+            a, b = rng.choice(n, 2, replace=False)
+            G = np.where(G == a, b, G)
+            G = G - (G > a)
+            size = n - 1
+        else:
+            size = n + 1
+            G[rng.integers(0, len(G))] = G[rng.integers(0, len(G)), [0, 0, 1]] if trial % 10 == 4 else G[0]
+        G = np.ascontiguousarray(G)
+        code = ref.topology_arrays(G, size)[0]
+        assert _kernels.topology_arrays(G, size)[0] == code, (trial, kind)
+        seen.add(code)
+    assert len(seen) >= 3, seen
+
+
 def _fan(k, lift=0.0):
     """A disk of ``k`` triangles around vertex 0 (valence ``k``), apex lifted by ``lift``."""
     t = 2 * np.pi * np.arange(k) / k
