@@ -47,13 +47,23 @@ def index_bounds(idx):
 
 @_jit
 def finite_max_abs(x):
-    """``(max |x_t|, all finite)`` of a 1-D float array in one branch-free pass."""
-    m = 0.0
-    nonfinite = 0.0
-    for t in range(x.shape[0]):
-        m = max(m, abs(x[t]))
-        nonfinite += x[t] - x[t]  # 0 for finite numbers, NaN for NaN and +-inf
-    return m, nonfinite == 0.0
+    """``(max |x_t|, all finite)`` of a C-contiguous 1-D float64 array in one pass.
+
+    On the bit patterns: with the sign bit cleared, the patterns of non-negative
+    doubles are ordered as the numbers are, and those of NaN and +-inf are the largest
+    (all exponent bits set), so an integer maximum finds both answers at once. Integer
+    maxima can be reordered freely, so the loop is vectorized (a float maximum and a NaN
+    test per entry cannot be: about seven times slower).
+    """
+    u = x.view(np.uint64)
+    magnitude = np.uint64(0x7FFFFFFFFFFFFFFF)
+    hi = np.uint64(0)
+    for t in range(u.shape[0]):
+        hi = max(hi, u[t] & magnitude)
+    finite = hi < np.uint64(0x7FF0000000000000)  # exponent bits not all set
+    m = np.empty(1, dtype=np.uint64)
+    m[0] = hi
+    return m.view(np.float64)[0], finite
 
 
 @_jit
@@ -111,50 +121,57 @@ def face_kernel(V, F, lo, hi, unit, dbl, cross, dots, sqlen):
 
 
 @_jit
-def _normal_and_weights(V, F, f, mode):
-    """Normal term and corner weights of face ``f`` for the vertex normals.
-
-    Returns ``(ok, nx, ny, nz, w0, w1, w2)``: ``ok`` is False for a face of zero (or
-    non-finite) area. ``mode`` 0: unit normal, weights 1; 1: the cross product (``2|T|``
-    times the normal), weights 1; 2: unit normal, the corner angles as weights.
-    """
-    ax, ay, az, bx, by, bz, nx, ny, nz = _edges_and_cross(V, F, f)
-    d = math.sqrt(nx * nx + ny * ny + nz * nz)
-    if not d > 0.0:
-        return False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-    w0 = w1 = w2 = 1.0
-    if mode != 1:
-        nx /= d
-        ny /= d
-        nz /= d
-    if mode == 2:
-        ex, ey, ez = bx - ax, by - ay, bz - az
-        w0 = math.atan2(d, ax * bx + ay * by + az * bz)
-        w1 = math.atan2(d, -(ax * ex + ay * ey + az * ez))
-        w2 = math.atan2(d, bx * ex + by * ey + bz * ez)
-    return True, nx, ny, nz, w0, w1, w2
-
-
-@_jit
 def vertex_normal_sums(V, F, mode, out):
     """``out[v] = sum over faces T at v of alpha_T n_T`` for :func:`ddg.vertex_normals`.
 
-    ``mode`` 0: :math:`\\alpha_T = 1`; 1: :math:`\\alpha_T = 2|T|` (the cross product itself;
-    the factor 2 cancels on normalizing); 2: the angle of ``T`` at ``v``. ``out`` (n, 3) must
-    be zero on entry. Returns the number of faces with zero (or non-finite) area, which are
-    skipped; the caller raises on any.
+    ``mode`` 0: :math:`\\alpha_T = 1`, ``n_T`` the unit normal; 1: :math:`\\alpha_T = 2|T|`
+    (the cross product itself; the factor 2 cancels on normalizing); 2: the angle of ``T``
+    at ``v``, ``n_T`` the unit normal. ``out`` (n, 3) must be zero on entry. Returns the
+    number of faces with zero (or non-finite) area, which are skipped; the caller raises
+    on any.
     """
     bad = 0
     for f in range(F.shape[0]):
-        ok, nx, ny, nz, w0, w1, w2 = _normal_and_weights(V, F, f, mode)
-        if not ok:
+        # written out face by face and corner by corner: through a helper returning the
+        # terms and a loop over (corner, weight) pairs this compiles to code about half
+        # as fast
+        i, j, k = F[f, 0], F[f, 1], F[f, 2]
+        xi, yi, zi = V[i, 0], V[i, 1], V[i, 2]
+        ax, ay, az = V[j, 0] - xi, V[j, 1] - yi, V[j, 2] - zi
+        bx, by, bz = V[k, 0] - xi, V[k, 1] - yi, V[k, 2] - zi
+        nx, ny, nz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+        d = math.sqrt(nx * nx + ny * ny + nz * nz)
+        if not d > 0.0:
             bad += 1
             continue
-        for c, w in ((0, w0), (1, w1), (2, w2)):
-            v = F[f, c]
-            out[v, 0] += w * nx
-            out[v, 1] += w * ny
-            out[v, 2] += w * nz
+        if mode != 1:
+            nx /= d
+            ny /= d
+            nz /= d
+        if mode == 2:
+            ex, ey, ez = bx - ax, by - ay, bz - az
+            w0 = math.atan2(d, ax * bx + ay * by + az * bz)
+            w1 = math.atan2(d, -(ax * ex + ay * ey + az * ez))
+            w2 = math.atan2(d, bx * ex + by * ey + bz * ez)
+            out[i, 0] += w0 * nx
+            out[i, 1] += w0 * ny
+            out[i, 2] += w0 * nz
+            out[j, 0] += w1 * nx
+            out[j, 1] += w1 * ny
+            out[j, 2] += w1 * nz
+            out[k, 0] += w2 * nx
+            out[k, 1] += w2 * ny
+            out[k, 2] += w2 * nz
+        else:  # weight 1: adding w * n would add the same numbers
+            out[i, 0] += nx
+            out[i, 1] += ny
+            out[i, 2] += nz
+            out[j, 0] += nx
+            out[j, 1] += ny
+            out[j, 2] += nz
+            out[k, 0] += nx
+            out[k, 1] += ny
+            out[k, 2] += nz
     return bad
 
 
@@ -168,14 +185,29 @@ def vertex_normal_terms(V, F, lo, hi, mode, N, W):
     """
     bad = 0
     for f in range(lo, hi):
-        ok, nx, ny, nz, w0, w1, w2 = _normal_and_weights(V, F, f, mode)
-        if not ok:
+        i, j, k = F[f, 0], F[f, 1], F[f, 2]  # written out, as in vertex_normal_sums
+        xi, yi, zi = V[i, 0], V[i, 1], V[i, 2]
+        ax, ay, az = V[j, 0] - xi, V[j, 1] - yi, V[j, 2] - zi
+        bx, by, bz = V[k, 0] - xi, V[k, 1] - yi, V[k, 2] - zi
+        nx, ny, nz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+        d = math.sqrt(nx * nx + ny * ny + nz * nz)
+        if not d > 0.0:
             bad += 1
             N[f, 0] = N[f, 1] = N[f, 2] = 0.0
             W[f, 0] = W[f, 1] = W[f, 2] = 0.0
             continue
+        if mode != 1:
+            nx /= d
+            ny /= d
+            nz /= d
         N[f, 0], N[f, 1], N[f, 2] = nx, ny, nz
-        W[f, 0], W[f, 1], W[f, 2] = w0, w1, w2
+        if mode == 2:
+            ex, ey, ez = bx - ax, by - ay, bz - az
+            W[f, 0] = math.atan2(d, ax * bx + ay * by + az * bz)
+            W[f, 1] = math.atan2(d, -(ax * ex + ay * ey + az * ez))
+            W[f, 2] = math.atan2(d, bx * ex + by * ey + bz * ez)
+        else:
+            W[f, 0] = W[f, 1] = W[f, 2] = 1.0
     return bad
 
 
@@ -298,9 +330,14 @@ def cotan_csr(F, cot, n):
 @_jit
 def equal_faces(a, b):
     """Whether the 1-D integer arrays ``a`` and ``b`` (equal lengths, any integer types)
-    hold the same numbers; stops at the first difference."""
-    for t in range(a.shape[0]):
-        if a[t] != b[t]:
+    hold the same numbers; stops at the end of the block of 4096 entries holding the first
+    difference (a branch-free loop within each block, which the compiler vectorizes)."""
+    size = a.shape[0]
+    for lo in range(0, size, 4096):
+        differ = False
+        for t in range(lo, min(lo + 4096, size)):
+            differ |= a[t] != b[t]
+        if differ:
             return False
     return True
 
@@ -315,7 +352,7 @@ def _find(keys, lo, hi, x):
 
 
 @_jit
-def connectivity_defect(F, n, tip, org):
+def connectivity_defect(F, n, corner):
     """0 if ``F`` (indices in range) is an oriented manifold mesh using all ``n`` vertices.
 
     Otherwise the first defect found: 1 a face with a repeated index, 2 an edge traversed
@@ -324,49 +361,54 @@ def connectivity_defect(F, n, tip, org):
     conditions :class:`ddg.Topology` checks, in one pass over the corners grouped by
     vertex. At vertex ``v`` every face contributes its outgoing halfedge ``v -> t`` and its
     incoming one ``o -> v``; the next face of the fan is the one whose ``o`` is this ``t``.
-    ``tip`` and ``org`` are scratch arrays of ``3 m`` integers (int32 when ``n < 2**31``).
+    ``corner`` is a scratch array of ``3 m`` integers (int32 when ``3 m < 2**31``): the
+    corners ``3 f + c``, grouped by vertex; the ``t`` and ``o`` of one vertex at a time
+    are copied to two small buffers.
     """
     m = F.shape[0]
-    ptr = np.zeros(n + 1, dtype=np.int64)
+    # ptr[v + 1] counts, then (prefix sums) starts; filling moves it to the end of v,
+    # which is where v + 1 starts: one array instead of a pointer and a fill cursor
+    ptr = np.zeros(n + 2, dtype=np.int64)
     for f in range(m):
         a, b, c = F[f, 0], F[f, 1], F[f, 2]
         if a == b or b == c or c == a:
             return 1
-        ptr[a + 1] += 1
-        ptr[b + 1] += 1
-        ptr[c + 1] += 1
+        ptr[a + 2] += 1
+        ptr[b + 2] += 1
+        ptr[c + 2] += 1
+    most = 0
     for v in range(n):
-        if ptr[v + 1] == 0:
+        if ptr[v + 2] == 0:
             return 4
-        ptr[v + 1] += ptr[v]
-    fill = ptr[:n].copy()
+        most = max(most, ptr[v + 2])
+        ptr[v + 2] += ptr[v + 1]
     for f in range(m):
-        a, b, c = F[f, 0], F[f, 1], F[f, 2]
-        p = fill[a]
-        fill[a] = p + 1
-        tip[p] = b
-        org[p] = c
-        p = fill[b]
-        fill[b] = p + 1
-        tip[p] = c
-        org[p] = a
-        p = fill[c]
-        fill[c] = p + 1
-        tip[p] = a
-        org[p] = b
+        for c in range(3):
+            v = F[f, c]
+            p = ptr[v + 1]
+            ptr[v + 1] = p + 1
+            corner[p] = 3 * f + c
+    tip = np.empty(most, dtype=np.int64)
+    org = np.empty(most, dtype=np.int64)
     for v in range(n):
         s, e = ptr[v], ptr[v + 1]
         d = e - s
+        for p in range(d):
+            h = corner[s + p]
+            f = h // 3
+            c = h - 3 * f
+            tip[p] = F[f, c + 1 if c < 2 else 0]
+            org[p] = F[f, c - 1 if c > 0 else 2]
         if d > 24:  # high valence: sort instead of scanning
-            ts = np.sort(tip[s:e])
-            os_ = np.argsort(org[s:e])
-            ok = org[s:e][os_]
+            ts = np.sort(tip[:d])
+            os_ = np.argsort(org[:d])
+            ok = org[:d][os_]
             for p in range(1, d):
                 if ts[p] == ts[p - 1] or ok[p] == ok[p - 1]:
                     return 2
             starts = 0
-            start = s
-            for p in range(s, e):
+            start = 0
+            for p in range(d):
                 q = np.searchsorted(ts, org[p])
                 if q == d or ts[q] != org[p]:
                     starts += 1
@@ -379,22 +421,22 @@ def connectivity_defect(F, n, tip, org):
                 q = np.searchsorted(ok, tip[cur])
                 if q == d or ok[q] != tip[cur]:
                     break
-                cur = s + os_[q]
+                cur = os_[q]
                 if cur == start:
                     break
                 count += 1
             if count != d:
                 return 3
             continue
-        for p in range(s + 1, e):
+        for p in range(1, d):
             tp, op = tip[p], org[p]
-            for q in range(s, p):
+            for q in range(p):
                 if tip[q] == tp or org[q] == op:
                     return 2
         starts = 0
-        start = s
-        for p in range(s, e):
-            if _find(tip, s, e, org[p]) < 0:
+        start = 0
+        for p in range(d):
+            if _find(tip, 0, d, org[p]) < 0:
                 starts += 1
                 start = p
         if starts > 1:
@@ -402,7 +444,7 @@ def connectivity_defect(F, n, tip, org):
         count = 1
         cur = start
         while count <= d:
-            nxt = _find(org, s, e, tip[cur])
+            nxt = _find(org, 0, d, tip[cur])
             if nxt < 0 or nxt == start:
                 break
             cur = nxt
@@ -410,3 +452,211 @@ def connectivity_defect(F, n, tip, org):
         if count != d:
             return 3
     return 0
+
+
+@_jit
+def topology_arrays(F, n):
+    """The connectivity of :class:`ddg.Topology`, in one sweep over the vertices.
+
+    Halfedge ``h = 3 f + c`` runs from ``F[f, (c + 1) % 3]`` to ``F[f, (c + 2) % 3]``. The
+    corners are grouped by vertex (a counting sort, in face order). At vertex ``v`` the
+    corner of face ``f`` carries the outgoing halfedge ``v -> t`` and the incoming one
+    ``o -> v``; grouped by the other vertex ``w`` (``t`` or ``o``), they give every edge
+    ``(v, w)`` with both its halfedges (``w > v``: the edges are numbered in the order of
+    ``(i, j)``, ``i < j``), the twins, and the fan: the ccw successor ``twin(prev(h))`` of
+    ``v -> t`` is the outgoing halfedge ``v -> o`` of the same vertex. Everything is read
+    from the corners of one vertex at a time, so no pass chases pointers through the mesh.
+
+    Returns ``(status, edges, face_edges, edge_faces, edge_flaps, edge_flap_corners,
+    is_boundary_edge, halfedge_origin, halfedge_twin, vertex_halfedge, ring_ptr,
+    ring_he)`` with the shapes and meanings of the :class:`ddg.Topology` attributes
+    (``face_edges`` flat, of length ``3 m``; ``ring_ptr``, ``ring_he`` the CSR arrays of the
+    outgoing halfedges of every vertex in fan order, from ``vertex_halfedge``). ``status``
+    is 0 for an oriented manifold mesh using every vertex; otherwise the first of these
+    defects (and the arrays are meaningless): 1 a face with a repeated index, 2 an edge
+    with more than two halfedges, 3 an edge whose two halfedges run the same way, 4 an
+    unreferenced vertex, 5 a vertex whose fan walk does not reach all its faces. The
+    per-edge arrays are views of the first ``n_e`` rows of buffers of ``3 m`` rows (rows
+    never written take no memory).
+    """
+    m = F.shape[0]
+    nh = 3 * m
+    for f in range(m):
+        a, b, c = F[f, 0], F[f, 1], F[f, 2]
+        if a == b or b == c or c == a:
+            return _no_topology(1)
+    origin = np.empty(nh, dtype=np.int64)
+    for f in range(m):
+        origin[3 * f], origin[3 * f + 1], origin[3 * f + 2] = F[f, 1], F[f, 2], F[f, 0]
+    # corners grouped by vertex: ptr[v + 1] counts, then starts; filling moves it on to
+    # the end of v, where v + 1 starts
+    ptr = np.zeros(n + 2, dtype=np.int64)
+    for f in range(m):
+        ptr[F[f, 0] + 2] += 1
+        ptr[F[f, 1] + 2] += 1
+        ptr[F[f, 2] + 2] += 1
+    unreferenced = False
+    most = 1
+    for v in range(n):
+        d = ptr[v + 2]
+        if d == 0:
+            unreferenced = True
+        most = max(most, d)
+        ptr[v + 2] += ptr[v + 1]
+    corner = np.empty(nh, dtype=np.int64)
+    for f in range(m):
+        for c in range(3):
+            v = F[f, c]
+            p = ptr[v + 1]
+            corner[p] = 3 * f + c
+            ptr[v + 1] = p + 1
+    ptr = ptr[:n + 1]
+    # outputs; per-edge buffers for at most 3 m edges
+    edges = np.empty((nh, 2), dtype=np.int64)
+    efaces = np.empty((nh, 2), dtype=np.int64)
+    ecorner = np.empty((nh, 2), dtype=np.int64)
+    flaps = np.empty((nh, 4), dtype=np.int64)
+    boundary = np.empty(nh, dtype=np.bool_)
+    he_edge = np.empty(nh, dtype=np.int64)
+    twin = np.empty(nh, dtype=np.int64)
+    vh = np.empty(n, dtype=np.int64)
+    ring_he = np.empty(nh, dtype=np.int64)
+    # per-vertex buffers: corner p has face fc[p], corner index cc[p], tip t[p], origin
+    # o[p]; key[] holds (w, p, incoming) packed, sorted by w
+    fc = np.empty(most, dtype=np.int64)
+    cc = np.empty(most, dtype=np.int64)
+    tp = np.empty(most, dtype=np.int64)
+    op = np.empty(most, dtype=np.int64)
+    succ = np.empty(most, dtype=np.int64)
+    bnd = np.empty(most, dtype=np.bool_)
+    key = np.empty(2 * most, dtype=np.int64)
+    pb = 1  # key = (w << (pb + 1)) | (p << 1) | incoming: shifts, no divisions
+    while (1 << pb) < most:
+        pb += 1
+    pmask = (1 << pb) - 1
+    many = False
+    same = False
+    fan = False
+    n_e = 0
+    for v in range(n):
+        s = ptr[v]
+        d = ptr[v + 1] - s
+        if d == 0:
+            continue
+        for p in range(d):
+            h = corner[s + p]
+            f = h // 3
+            c = h - 3 * f
+            fc[p] = f
+            cc[p] = c
+            tp[p] = F[f, c + 1 if c < 2 else 0]
+            op[p] = F[f, c - 1 if c > 0 else 2]
+            key[2 * p] = (tp[p] << (pb + 1)) | (p << 1)      # outgoing v -> t
+            key[2 * p + 1] = (op[p] << (pb + 1)) | (p << 1) | 1  # incoming o -> v
+            succ[p] = -1
+            bnd[p] = True
+        k2 = 2 * d
+        if k2 > 32:
+            key[:k2] = np.sort(key[:k2])
+        else:
+            for p in range(1, k2):
+                x = key[p]
+                q = p - 1
+                while q >= 0 and key[q] > x:
+                    key[q + 1] = key[q]
+                    q -= 1
+                key[q + 1] = x
+        r = 0
+        while r < k2:
+            w = key[r] >> (pb + 1)
+            q = r + 1
+            while q < k2 and (key[q] >> (pb + 1)) == w:
+                q += 1
+            n_out = 0
+            n_in = 0
+            p_out = -1
+            p_in = -1
+            for t in range(r, q):
+                x = key[t]
+                if x & 1:
+                    n_in += 1
+                    p_in = (x >> 1) & pmask
+                else:
+                    n_out += 1
+                    p_out = (x >> 1) & pmask
+            if n_out + n_in > 2:
+                many = True
+            elif n_out == 2 or n_in == 2:
+                same = True
+            if n_out == 1 and n_in == 1:
+                succ[p_in] = p_out  # twin(o -> v) = v -> o is the successor
+                bnd[p_out] = False
+            if w > v:  # the edge (v, w); its forward halfedge leaves v
+                e = n_e
+                n_e += 1
+                edges[e, 0], edges[e, 1] = v, w
+                flaps[e, 0], flaps[e, 1] = v, w
+                h_out = -1
+                h_in = -1
+                if p_out >= 0:  # v -> w, opposite corner c + 2 (vertex o)
+                    f, c = fc[p_out], cc[p_out]
+                    h_out = 3 * f + (c + 2) % 3
+                    efaces[e, 0], ecorner[e, 0], flaps[e, 2] = f, (c + 2) % 3, op[p_out]
+                    he_edge[h_out] = e
+                else:
+                    efaces[e, 0] = ecorner[e, 0] = flaps[e, 2] = -1
+                if p_in >= 0:  # w -> v, opposite corner c + 1 (vertex t)
+                    f, c = fc[p_in], cc[p_in]
+                    h_in = 3 * f + (c + 1) % 3
+                    efaces[e, 1], ecorner[e, 1], flaps[e, 3] = f, (c + 1) % 3, tp[p_in]
+                    he_edge[h_in] = e
+                else:
+                    efaces[e, 1] = ecorner[e, 1] = flaps[e, 3] = -1
+                if h_out >= 0:
+                    twin[h_out] = h_in
+                if h_in >= 0:
+                    twin[h_in] = h_out
+                boundary[e] = h_out < 0 or h_in < 0
+            r = q
+        # vertex_halfedge: the outgoing boundary halfedge if there is one (the last),
+        # else that of the corner in the last column, the last face (as Topology sets it)
+        start = -1
+        for p in range(d):
+            if bnd[p]:
+                if start < 0 or fc[p] * 3 + (cc[p] + 2) % 3 > fc[start] * 3 + (cc[start] + 2) % 3:
+                    start = p
+        if start < 0:
+            start = 0
+            for p in range(1, d):
+                if cc[p] > cc[start] or (cc[p] == cc[start] and fc[p] > fc[start]):
+                    start = p
+        vh[v] = 3 * fc[start] + (cc[start] + 2) % 3
+        cur = start
+        k = 0
+        while k < d:
+            ring_he[s + k] = 3 * fc[cur] + (cc[cur] + 2) % 3
+            k += 1
+            cur = succ[cur]
+            if cur < 0 or cur == start:
+                break
+        if k != d:
+            fan = True
+    if many:
+        return _no_topology(2)
+    if same:
+        return _no_topology(3)
+    if unreferenced:
+        return _no_topology(4)
+    if fan:
+        return _no_topology(5)
+    return (0, edges[:n_e], he_edge, efaces[:n_e], flaps[:n_e], ecorner[:n_e], boundary[:n_e],
+            origin, twin, vh, ptr, ring_he)
+
+
+@_jit
+def _no_topology(status):
+    """The return value of :func:`topology_arrays` for a mesh with a defect."""
+    e2 = np.empty((0, 2), dtype=np.int64)
+    e1 = np.empty(0, dtype=np.int64)
+    return (status, e2, e1, e2, np.empty((0, 4), dtype=np.int64), e2, np.empty(0, dtype=np.bool_),
+            e1, e1, e1, e1, e1)
