@@ -126,6 +126,23 @@ def bending(series, deltas):
     return "\n\n".join(blocks)
 
 
+def bending_table(cases):
+    """plates.bending_strip_table: mesh-converged E_δ/δ³ (arc frame, graded half strip)."""
+    blocks = []
+    for model, mu, lam, kappa in cases:
+        t0 = time.perf_counter()
+        tab = plates.bending_strip_table(model, mu, lam, kappa)
+        sec = time.perf_counter() - t0
+        rows = [[f"L/{1 / r.delta:.0f}", r.n_dofs, f"{r.scaled_energy:.8f}",
+                 f"{r.mesh_error / tab.limit:.1e}", f"{r.rel_error:+.4e}",
+                 "" if r.order is None else f"{r.order:.2f}"] for r in tab.rows]
+        blocks.append(f"**{model}, μ = {mu:g}, λ = {lam:g}, κ = {kappa:g}** (limit {tab.limit:.6f}; "
+                      f"fit rel. error ≈ a δ/L + b (κδ)²: a = {tab.a:.4f} ± {tab.a_err:.4f}, "
+                      f"b = {tab.b:.4f} ± {tab.b_err:.4f}; {sec:.1f} s)\n\n" + table(
+                          ["δ", "DOFs", "E_δ/δ³", "mesh error (rel.)", "rel. error", "order"], rows))
+    return "\n\n".join(blocks)
+
+
 def membrane(series, deltas):
     blocks = []
     for model, mu, lam, s in series:
@@ -189,7 +206,16 @@ def main():
                        ("lecture", 1.0, 3.0, 1.0, 2, 4.0), ("lecture", 1.0, 3.0, 2.0, 2, 4.0),
                        ("dist_so", 1.0, 1.0, 1.0, 2, 4.0)], deltas), "",
               "Finer mesh across (4 cells, aspect ≤ 2), same limit: the error is mostly the mesh's.", "",
-              bending([("svk", 1.0, 1.0, 1.0, 4, 2.0)], deltas[:4]), ""]
+              bending([("svk", 1.0, 1.0, 1.0, 4, 2.0)], deltas[:4]), "",
+              "### Mesh-converged: `plates.bending_strip_table`", "",
+              "Arc-frame P2 on the half strip, graded towards the clamped end and its corners "
+              "(6 levels, growth 1.5), 2 and 4 cells across; the 4-cell value is shown, the mesh "
+              "error is twice the difference. The tables above (uniform meshes, fixed frame) are "
+              "dominated by the mesh error; here it is 20–300× below the δ-error, which has no "
+              "single order: the end layers give +a δ/L, the nonlinearity −|b|(κδ)², and the "
+              "error changes sign where they balance.", "",
+              bending_table([("svk", 1.0, 1.0, 1.0), ("svk", 1.0, 1.0, 2.0),
+                             ("lecture", 1.0, 3.0, 1.0), ("lecture", 1.0, 3.0, 2.0)]), ""]
     parts += ["## Strip stretched (s > 1): E_δ/δ → W_2D(s)·L; compressed (s < 1): E_δ/δ → 0", "",
               membrane([("svk", 1.0, 1.0, 1.1), ("lecture", 1.0, 3.0, 1.2), ("svk", 1.0, 1.0, 0.9),
                         ("lecture", 1.0, 3.0, 0.9)], deltas), ""]

@@ -130,6 +130,9 @@ from . import elasticity
 
 __all__ = [
     "bending_strip_energy",
+    "bending_strip_table",
+    "BendingStripRow",
+    "BendingStripTable",
     "CLAMPED_SQUARE_DEFLECTION",
     "cylindrical_bending_limit",
     "ElasticitySolution",
@@ -1059,22 +1062,64 @@ def locking_curve(n: int = 16, deltas=(1e-1, 1e-2, 1e-3, 1e-4), *, element: str 
 # the thin strip: numerical Γ-limits (§4.3)
 # --------------------------------------------------------------------------------------
 
-def strip_mesh(length: float, delta: float, *, n_thickness: int = 2, aspect: float = 4.0):
-    r"""Mesh of the strip :math:`[0, L]\times[-\delta/2, \delta/2]`: ``n_thickness`` cells
-    across the thickness (height :math:`h_z = \delta/n_z`) and
-    :math:`n_x = \lceil L/(\text{aspect}\cdot h_z)\rceil` along it (cell aspect ratio
-    :math:`\le` ``aspect``), two triangles per cell (:func:`rectangle_mesh`).
+def _graded_nodes(length, h0, ratio, cap, both_ends):
+    """Nodes of [0, length]: cell sizes h0, h0 q, h0 q^2, ... capped at ``cap`` from 0 (and,
+    mirrored, from ``length`` if ``both_ends``), rescaled to fit exactly."""
+    span = length / 2 if both_ends else length
+    sizes, h, total = [], h0, 0.0
+    while total < span * (1 - 1e-12):
+        sizes.append(h)
+        total += h
+        h = min(ratio * h, cap)
+    half = np.concatenate([[0.0], np.cumsum(np.array(sizes) * (span / total))])
+    half[-1] = span
+    return np.concatenate([half, length - half[-2::-1]]) if both_ends else half
+
+
+def strip_mesh(length: float, delta: float, *, n_thickness: int = 2, aspect: float = 4.0,
+               end_refinement: int = 0, grading: float = 1.5, ends: str = "both"):
+    r"""Mesh of the strip :math:`[0, L]\times[-\delta/2, \delta/2]`, cells of height
+    :math:`h_z = \delta/n_z` (``n_thickness`` = :math:`n_z`), two triangles per cell.
+
+    * ``end_refinement = 0`` (default): uniform, :math:`n_z` cells across and
+      :math:`n_x = \lceil L/(\text{aspect}\cdot h_z)\rceil` along (cell aspect ratio
+      :math:`\le` ``aspect``; :func:`rectangle_mesh`).
+    * ``end_refinement = k > 0``: a tensor mesh graded geometrically towards the clamped
+      ends and the four corners, where the ends meet the free faces (the end layer of width
+      :math:`\sim\delta` and the corner singularity of the clamped–free corner,
+      displacement :math:`\sim r^{0.7}`, energy error :math:`\sim h^{1.4}` on a uniform
+      mesh). Along :math:`x` the cells grow from :math:`h_z2^{-k}` at each end by the
+      factor ``grading`` up to :math:`\text{aspect}\cdot h_z`; across, they grow from
+      :math:`h_z2^{-k}` at each face by ``grading`` up to :math:`h_z` (so :math:`n_z` is
+      the number of cells across in the middle of the thickness only). ``ends="left"``
+      meshes the same strip graded at :math:`x = 0` only (used for the half strip of
+      :func:`bending_strip_table`).
 
     Raises
     ------
     ValueError
-        Non-positive ``length``, ``delta``, ``aspect`` or ``n_thickness``.
+        Non-positive ``length``, ``delta``, ``aspect``, ``n_thickness``; negative
+        ``end_refinement``; ``grading`` not in (1, 4]; ``ends`` not ``"both"`` / ``"left"``.
     """
     length, delta = _positive(length, "length"), _positive(delta, "delta")
     nz = _positive_int(n_thickness, "n_thickness")
     aspect = _positive(aspect, "aspect")
-    nx = int(math.ceil(length / (aspect * delta / nz) - 1e-9))
-    return rectangle_mesh(nx, nz, length, delta, (0.0, -delta / 2))
+    if isinstance(end_refinement, bool) or not isinstance(end_refinement, (int, np.integer)) \
+            or end_refinement < 0:
+        raise ValueError(f"end_refinement must be a non-negative integer, got {end_refinement!r}")
+    if ends not in ("both", "left"):
+        raise ValueError(f"ends must be 'both' or 'left', got {ends!r}")
+    hz = delta / nz
+    if end_refinement == 0 and ends == "both":
+        nx = int(math.ceil(length / (aspect * hz) - 1e-9))
+        return rectangle_mesh(nx, nz, length, delta, (0.0, -delta / 2))
+    q = float(grading)
+    if not (1 < q <= 4):
+        raise ValueError(f"grading must be in (1, 4], got {grading!r}")
+    h0 = hz * 2.0 ** (-int(end_refinement))
+    x = _graded_nodes(length, h0, q, aspect * hz, ends == "both")
+    z = _graded_nodes(delta, h0, q, hz, True) - delta / 2
+    return _skfem().MeshTri.init_tensor(x, z)
 
 
 def _arc(s, k):
@@ -1215,10 +1260,97 @@ def _strip_solve(delta, model, mu, lam, length, n_thickness, aspect, ends, initi
                        solution=sol)
 
 
+def _frame_gradient(val, grad, kappa):
+    """The gradient of the arc-frame map, without the identity part (see _arc_frame_solve):
+    grad w + kappa J w, J w = [[-w_2, 0], [w_1, 0]]."""
+    g = grad.copy()
+    g[0, 0] = g[0, 0] - kappa * val[1]
+    g[1, 0] = g[1, 0] + kappa * val[0]
+    return g
+
+
+def _arc_frame_solve(mesh, kappa, model, mu, lam, clamped, rollers, tol=1e-10, max_iter=30):
+    r"""Minimize :math:`\int W(\tilde F)` over P2 fields :math:`w` of the moving frame of the
+    arc: :math:`\phi(x, z) = \gamma(x) + z\,n(x) + w_1 t(x) + w_2 n(x)`, where
+    :math:`\tilde F = R(\kappa x)^T\nabla\phi
+    = \operatorname{diag}(1 - \kappa z, 1) + \nabla w + \kappa\begin{pmatrix}-w_2 & 0\\ w_1 & 0\end{pmatrix}`
+    (frame indifference: :math:`W(\nabla\phi) = W(\tilde F)`). ``clamped``: DOF
+    selector (x -> mask of facet midpoints) where :math:`w = 0`; ``rollers``: where
+    :math:`w_1 = 0` only (or None). Returns (basis, w, elastic energy, iterations)."""
+    skfem = _skfem()
+    basis = skfem.Basis(mesh, skfem.ElementVector(skfem.ElementTriP2()), intorder=4)
+    X = np.asarray(basis.global_coordinates())
+    F0 = np.zeros((2, 2) + X.shape[1:])
+    F0[0, 0] = 1 - kappa * X[1]
+    F0[1, 1] = 1.0
+    parity = np.arange(basis.N) % 2
+    D = [np.zeros(0, dtype=np.int64)]
+    if clamped is not None:
+        D.append(basis.get_dofs(_facet_selection(mesh, clamped, "clamped")).all())
+    if rollers is not None:
+        d = basis.get_dofs(_facet_selection(mesh, rollers, "rollers")).all()
+        D.append(d[parity[d] == 0])
+    I = np.setdiff1d(np.arange(basis.N), np.concatenate(D))
+
+    def frame_F(w):
+        f = basis.interpolate(w)
+        return np.moveaxis(F0 + _frame_gradient(np.asarray(f), f.grad, kappa), (0, 1), (-2, -1))
+
+    def energy(w):
+        F = frame_F(w)
+        if np.any(_det2(F) <= 0):
+            return np.inf
+        return float(np.sum(elasticity.energy_density(F, model, mu, lam) * basis.dx))
+
+    def force(w):
+        P = np.moveaxis(elasticity.first_piola_kirchhoff(frame_F(w), model, mu, lam),
+                        (-2, -1), (0, 1))
+        return skfem.LinearForm(lambda v, p: np.einsum(
+            "ij...,ij...->...", p.P, _frame_gradient(np.asarray(v), v.grad, kappa))).assemble(basis, P=P)
+
+    def tangent(w):
+        C = np.moveaxis(elasticity.elasticity_tensor(frame_F(w), model, mu, lam),
+                        (-4, -3, -2, -1), (0, 1, 2, 3))
+        return skfem.BilinearForm(lambda a, b, p: np.einsum(
+            "ijkl...,ij...,kl...->...", p.C, _frame_gradient(np.asarray(b), b.grad, kappa),
+            _frame_gradient(np.asarray(a), a.grad, kappa))).assemble(basis, C=C)
+
+    w = np.zeros(basis.N)
+    E = energy(w)
+    r = force(w)
+    rn = r0 = np.linalg.norm(r[I])
+    its = []
+    while rn > tol * r0:
+        if len(its) >= max_iter:
+            raise RuntimeError(f"the arc-frame strip computation did not converge "
+                               f"(|r|/|r_0| = {rn / r0:.2e} after {max_iter} iterations)")
+        du = _descent_direction(tangent(w)[I][:, I].tocsc(), r[I])
+        alpha, slope = 1.0, r[I] @ du
+        while True:
+            v = w.copy()
+            v[I] += alpha * du
+            Ev = energy(v)
+            if np.isfinite(Ev) and (Ev <= E + 1e-4 * alpha * slope
+                                    or Ev - E <= 1e-13 * abs(E)):
+                break
+            alpha /= 2
+            if alpha < 1e-10:
+                raise RuntimeError("the arc-frame strip computation: line search failed")
+        stalled = abs(E - Ev) <= 1e-13 * abs(E)
+        w, E = v, Ev
+        r = force(w)
+        rn = np.linalg.norm(r[I])
+        its.append(NewtonIteration(1.0, len(its) + 1, E, rn, alpha * np.linalg.norm(du), alpha))
+        if stalled and rn <= 1e-6 * r0:  # rounding level: the energy no longer changes
+            break
+    return basis, w, E, its
+
+
 def bending_strip_energy(delta: float, kappa: float, model: str, mu: float, lam: float, *,
                          length: float = 1.0, n_thickness: int = 2, aspect: float = 4.0,
                          load_steps: int | None = None, tol: float = 1e-10,
-                         max_iter: int = 30, return_result: bool = False):
+                         max_iter: int = 30, return_result: bool = False,
+                         frame: str = "fixed", end_refinement: int = 0, grading: float = 1.5):
     r"""Energy :math:`E_\delta` (per unit depth) of the plane-strain strip
     :math:`[0, L]\times[-\delta/2, \delta/2]` whose ends are held on the normal segments
     of an arc of curvature :math:`\kappa`.
@@ -1248,10 +1380,21 @@ def bending_strip_energy(delta: float, kappa: float, model: str, mu: float, lam:
     kappa : float, curvature (1/length).
     model, mu, lam : as in :func:`solve_hyperelastic_2d`.
     length : float > 0.
-    n_thickness, aspect : see :func:`strip_mesh`.
+    n_thickness, aspect, end_refinement, grading : see :func:`strip_mesh`
+        (``end_refinement > 0``: graded towards the ends and corners).
     load_steps, tol, max_iter : see :func:`solve_hyperelastic_2d`.
     return_result : bool
         Return the :class:`StripResult` instead of the float.
+    frame : ``"fixed"`` (default) or ``"arc"``
+        ``"fixed"``: P2 displacements :math:`u = \phi - x` in the fixed frame, load stepping.
+        ``"arc"``: P2 displacements :math:`w` from the arc map in its moving frame,
+        :math:`\phi = \gamma(x) + z\,n(x) + w_1t(x) + w_2n(x)`, :math:`w = 0` at the ends
+        (the same clamped problem, another conforming P2 space; Newton from :math:`w = 0`,
+        3–5 iterations, no load steps). The bulk field is then :math:`x`-independent,
+        so long cells along the strip carry no membrane-locking error; in the fixed frame
+        P2 must resolve :math:`\sin\kappa x` and the relative error is about
+        :math:`0.04(h_x/\delta)^4(\kappa\delta)^2`. ``solution`` of the result is then
+        None.
 
     Returns
     -------
@@ -1267,8 +1410,40 @@ def bending_strip_energy(delta: float, kappa: float, model: str, mu: float, lam:
     kappa = float(kappa)
     if not np.isfinite(kappa):
         raise ValueError(f"kappa must be finite, got {kappa!r}")
+    if frame not in ("fixed", "arc"):
+        raise ValueError(f"frame must be 'fixed' or 'arc', got {frame!r}")
+    if frame == "arc":
+        mesh = strip_mesh(length, delta, n_thickness=n_thickness, aspect=aspect,
+                          end_refinement=end_refinement, grading=grading)
+        eps = 1e-9 * length
+        basis, _, E, its = _arc_frame_solve(
+            mesh, kappa, model, float(mu), float(lam),
+            lambda x: (x[0] < eps) | (x[0] > length - eps), None, tol=tol, max_iter=max_iter)
+        res = StripResult(delta=float(delta), energy=E, n_along=len(np.unique(mesh.p[0])) - 1,
+                          n_thickness=len(np.unique(mesh.p[1])) - 1, n_dofs=int(basis.N),
+                          newton_iterations=len(its), solution=None)
+        return res if return_result else res.energy
     if load_steps is None:
         load_steps = max(1, int(math.ceil(4 * abs(kappa) * length)))
+    if end_refinement:
+        mesh = strip_mesh(length, delta, n_thickness=n_thickness, aspect=aspect,
+                          end_refinement=end_refinement, grading=grading)
+
+        def ends(x, t):
+            g, nrm = _arc(x[0], t * kappa)
+            return g + x[1] * nrm - x
+
+        eps = 1e-9 * length
+        sol = solve_hyperelastic_2d(mesh, model, mu, lam,
+                                    dirichlet=(lambda x: (x[0] < eps) | (x[0] > length - eps), ends),
+                                    load_steps=load_steps, tol=tol, max_iter=max_iter)
+        if not sol.converged:
+            raise RuntimeError(f"the strip computation did not converge (delta = {delta:g})")
+        res = StripResult(delta=float(delta), energy=sol.elastic_energy,
+                          n_along=len(np.unique(mesh.p[0])) - 1,
+                          n_thickness=len(np.unique(mesh.p[1])) - 1, n_dofs=int(sol.basis.N),
+                          newton_iterations=len(sol.iterations), solution=sol)
+        return res if return_result else res.energy
 
     def ends(x, t):
         g, nrm = _arc(x[0], t * kappa)
@@ -1277,6 +1452,153 @@ def bending_strip_energy(delta: float, kappa: float, model: str, mu: float, lam:
     res = _strip_solve(delta, model, mu, lam, length, n_thickness, aspect, ends, None,
                        load_steps, tol, max_iter)
     return res if return_result else res.energy
+
+
+@dataclass(frozen=True)
+class BendingStripRow:
+    r"""One row of :func:`bending_strip_table`.
+
+    Attributes
+    ----------
+    delta : float, thickness.
+    scaled_energy : float, :math:`E_\delta/\delta^3` on the finer mesh.
+    mesh_error : float, estimate of :math:`|E_\delta/\delta^3 - \text{(mesh limit)}|`
+        (twice the difference between the two meshes: observed ratio of successive mesh
+        differences about 1.5).
+    rel_error : float, :math:`E_\delta/\delta^3/\text{limit} - 1` (signed).
+    order : float or None, :math:`\log(|e_{k-1}|/|e_k|)/\log(\delta_{k-1}/\delta_k)` with the
+        previous row (None for the first).
+    n_dofs : int, DOFs of the finer (half-strip) mesh.
+    """
+
+    delta: float
+    scaled_energy: float
+    mesh_error: float
+    rel_error: float
+    order: float | None
+    n_dofs: int
+
+
+@dataclass(frozen=True)
+class BendingStripTable:
+    r"""The result of :func:`bending_strip_table`: ``rows`` (list of :class:`BendingStripRow`),
+    the Γ-limit ``limit``, and the least-squares fit
+    :math:`E_\delta/\delta^3/\text{limit} - 1\approx a\,\delta/L + b\,(\kappa\delta)^2`:
+    ``a``, ``b`` and their standard errors ``a_err``, ``b_err`` (from the fit residual and
+    the mesh errors, whichever is larger)."""
+
+    rows: list
+    limit: float
+    a: float
+    b: float
+    a_err: float
+    b_err: float
+
+
+def bending_strip_table(model: str, mu: float, lam: float, kappa: float,
+                        deltas=(1 / 10, 1 / 20, 1 / 40, 1 / 80, 1 / 160), *,
+                        length: float = 1.0, n_thickness: int = 2, end_refinement: int = 6,
+                        grading: float = 1.5, aspect: float = 8.0) -> BendingStripTable:
+    r"""Mesh-converged :math:`E_\delta/\delta^3` of :func:`bending_strip_energy` for each
+    :math:`\delta` in ``deltas``, with a mesh-error estimate, the relative error to
+    :func:`cylindrical_bending_limit`, the order in :math:`\delta`, and the fitted expansion.
+
+    Method: the arc-frame P2 formulation (``frame="arc"`` of :func:`bending_strip_energy`) on
+    the half strip :math:`[0, L/2]` (the problem is symmetric about :math:`x = L/2`:
+    :math:`w_1 = 0` there), on two meshes of :func:`strip_mesh` graded towards the clamped
+    end and its corners (``end_refinement`` levels, growth ``grading``, cells at most
+    ``aspect`` :math:`h_z` long): :math:`n_z` = ``n_thickness`` and :math:`2n_z` cells
+    across. The finer value is reported; ``mesh_error`` is twice the difference (the
+    clamped–free corners make the mesh convergence slow, successive differences shrink by
+    about 1.5 per halving, so the remaining error is about twice the last difference;
+    checked against meshes with 8 cells across and 8 levels in ``tests/test_plates.py``).
+
+    What the δ-error is (measured, ``benchmarks/results/plates.md``). It has no single
+    order in this range:
+
+    .. math:: \frac{E_\delta}{\delta^3\,\text{limit}} - 1\approx a\frac{\delta}{L} + b(\kappa\delta)^2,
+
+    * :math:`a > 0`: the two clamped-end layers (width :math:`\sim\delta`; the ends stop the
+      Poisson change of thickness, :math:`\varepsilon_{zz} = -\frac{\lambda}{\lambda + 2\mu}\kappa z`),
+      energy :math:`\propto\kappa^2\delta^4` each, so :math:`a` does not depend on
+      :math:`\kappa`: fitted over :math:`L/10\dots L/160`, :math:`a = 0.0125\pm0.0004`
+      (svk, :math:`\lambda = \mu`; :math:`\kappa = 1` and 2 agree) and
+      :math:`0.0391\pm0.0006` (lecture, :math:`\lambda = 3\mu`; :math:`\kappa = 1`, 2);
+    * :math:`b < 0`: the nonlinearity lowers the energy: svk :math:`b = -0.168\pm0.006`
+      (:math:`\kappa = 1`), :math:`-0.203\pm0.002` (:math:`\kappa = 2`); lecture
+      :math:`-0.080\pm0.008`, :math:`-0.113\pm0.003`. That :math:`b` depends on
+      :math:`\kappa` means the two-term expansion is not complete at this accuracy (a
+      further term, e.g. of the curved-strip edge layer of width :math:`\sqrt{\delta/\kappa}`,
+      is not resolved by five thicknesses); take :math:`b` as a fit, not a coefficient;
+    * so the error changes sign where :math:`a\delta/L\approx|b|(\kappa\delta)^2`: svk
+      :math:`\kappa = 1` between :math:`L/10` and :math:`L/20` (:math:`-4.1\cdot10^{-4}`,
+      :math:`+1.6\cdot10^{-4}`), :math:`\kappa = 2` between :math:`L/40` and :math:`L/80`;
+      lecture :math:`\kappa = 2` between :math:`L/10` and :math:`L/20`; lecture
+      :math:`\kappa = 1` does not change sign (orders 0.88, 0.88, 0.94, 0.97). The local
+      order is meaningless near a sign change and tends to 1 only for
+      :math:`\delta\ll aL/(|b|\kappa^2)`.
+
+    Mesh errors (``mesh_error``, relative to the limit) are 1e-6 – 1e-5 at :math:`L/10` and
+    :math:`\approx 2.5\cdot10^{-7}` – :math:`10^{-6}` at :math:`L/160`, 20–300 times below
+    the δ-error except next to the sign changes. Runtime: about 4–7 s per (model, κ) for
+    the five default thicknesses (2 cores).
+
+    Parameters
+    ----------
+    model, mu, lam : as in :func:`solve_hyperelastic_2d`.
+    kappa : float, non-zero curvature.
+    deltas : decreasing thicknesses (at least 2 for the fit).
+    length, n_thickness, end_refinement, grading, aspect : the meshes (see above).
+
+    Returns
+    -------
+    BendingStripTable
+
+    Raises
+    ------
+    ValueError
+        Bad arguments (``kappa = 0``: the energy is 0 and the relative error undefined).
+    """
+    mu, lam = _check_model_moduli(model, mu, lam)
+    length = _positive(length, "length")
+    kappa = float(kappa)
+    if not np.isfinite(kappa) or kappa == 0:
+        raise ValueError(f"kappa must be finite and non-zero, got {kappa!r}")
+    deltas = [_positive(d, "delta") for d in np.atleast_1d(deltas)]
+    nz = _positive_int(n_thickness, "n_thickness")
+    limit = cylindrical_bending_limit(kappa, model, mu, lam, length=length)
+    half = length / 2
+    eps = 1e-9 * half
+
+    def half_strip(d, n):
+        mesh = strip_mesh(half, d, n_thickness=n, aspect=aspect, end_refinement=end_refinement,
+                          grading=grading, ends="left")
+        basis, _, E, _ = _arc_frame_solve(mesh, kappa, model, mu, lam, lambda x: x[0] < eps,
+                                          lambda x: x[0] > half - eps)
+        return 2 * E / d ** 3, int(basis.N)
+
+    rows = []
+    for d in deltas:
+        coarse, _ = half_strip(d, nz)
+        fine, n_dofs = half_strip(d, 2 * nz)
+        rel = fine / limit - 1
+        order = None
+        if rows and rows[-1].rel_error != 0 and rel != 0:
+            order = float(np.log(abs(rows[-1].rel_error) / abs(rel)) / np.log(rows[-1].delta / d))
+        rows.append(BendingStripRow(d, fine, 2 * abs(fine - coarse), rel, order, n_dofs))
+    a = b = a_err = b_err = float("nan")
+    if len(rows) >= 2:
+        dl = np.array([r.delta for r in rows])
+        A = np.column_stack([dl / length, (kappa * dl) ** 2])
+        y = np.array([r.rel_error for r in rows])
+        sig = np.array([max(r.mesh_error / limit, 1e-12) for r in rows])
+        coef, *_ = np.linalg.lstsq(A / sig[:, None], y / sig, rcond=None)
+        cov = np.linalg.inv((A / sig[:, None]).T @ (A / sig[:, None]))
+        res = y - A @ coef
+        scale = max(1.0, float(np.sum((res / sig) ** 2) / max(len(y) - 2, 1)))
+        a, b = (float(c) for c in coef)
+        a_err, b_err = (float(np.sqrt(cov[i, i] * scale)) for i in range(2))
+    return BendingStripTable(rows, limit, a, b, a_err, b_err)
 
 
 def membrane_strip_energy(delta: float, stretch: float, model: str, mu: float, lam: float, *,

@@ -433,3 +433,67 @@ def test_strip_errors():
         plates.bending_strip_energy(0.1, 1.0, "hooke", 1.0, 1.0)
     r = plates.bending_strip_energy(0.1, 0.5, "svk", 1.0, 1.0, return_result=True)
     assert isinstance(r, plates.StripResult) and r.n_thickness == 2 and r.n_along == 5
+
+
+# --------------------------------------------------------------------------------------
+# the strip: mesh-converged bending energies (graded meshes, arc frame)
+# --------------------------------------------------------------------------------------
+
+def test_strip_mesh_graded():
+    m = plates.strip_mesh(1.0, 0.1, n_thickness=2, aspect=8, end_refinement=4, grading=1.5)
+    x, z = np.unique(m.p[0]), np.unique(m.p[1])
+    assert np.isclose(x[0], 0) and np.isclose(x[-1], 1) and np.isclose(z[0], -0.05)
+    assert 0.5 < (x[1] - x[0]) / (0.05 / 16) < 1.5  # h_z 2^-k at the ends (rescaled to fit)
+    assert 0.5 < (z[1] - z[0]) / (0.05 / 16) < 1.5  # and at the faces
+    assert np.max(np.diff(x)) <= 8 * 0.05 * (1 + 1e-9)
+    left = plates.strip_mesh(0.5, 0.1, end_refinement=4, ends="left")
+    assert np.diff(np.unique(left.p[0]))[-1] > 10 * np.diff(np.unique(left.p[0]))[0]
+    with pytest.raises(ValueError, match="grading"):
+        plates.strip_mesh(1.0, 0.1, end_refinement=2, grading=1.0)
+    with pytest.raises(ValueError, match="end_refinement"):
+        plates.strip_mesh(1.0, 0.1, end_refinement=-1)
+
+
+def test_arc_frame_and_fixed_frame_agree():
+    """Two conforming P2 spaces for the same clamped problem: on the same fine graded mesh
+    their values agree to the mesh error; the arc frame converges in a few Newton steps."""
+    kw = dict(n_thickness=4, aspect=1.0, end_refinement=6)
+    fixed = plates.bending_strip_energy(0.1, 1.0, "svk", 1.0, 1.0, **kw)
+    arc = plates.bending_strip_energy(0.1, 1.0, "svk", 1.0, 1.0, frame="arc", return_result=True, **kw)
+    assert arc.newton_iterations <= 6
+    limit = plates.cylindrical_bending_limit(1.0, "svk", 1.0, 1.0)
+    # converged value at delta = L/10: -4.14e-4 (meshes with 8 cells across, 8 levels)
+    for e in (fixed, arc.energy):
+        assert abs(e / 0.1 ** 3 / limit - 1 + 4.14e-4) < 1.5e-5
+    with pytest.raises(ValueError, match="frame"):
+        plates.bending_strip_energy(0.1, 1.0, "svk", 1.0, 1.0, frame="polar")
+
+
+def test_bending_strip_table_mesh_converged_and_sign_change():
+    tab = plates.bending_strip_table("svk", 1.0, 1.0, 1.0, deltas=(1 / 10, 1 / 20, 1 / 40))
+    rel = [r.rel_error for r in tab.rows]
+    # measured -4.115e-4, +1.614e-4, +1.982e-4 (mesh errors 3.2e-6, 2.7e-6, 1.0e-6 rel.)
+    for r, ref in zip(tab.rows, (-4.115e-4, 1.614e-4, 1.982e-4)):
+        assert abs(r.rel_error - ref) < 2e-7
+        assert r.mesh_error / tab.limit < 0.05 * abs(r.rel_error)  # mesh error below the delta-error
+        # the estimate covers the distance to the mesh limit (-4.14e-4 at L/10)
+    assert abs(rel[0] + 4.14e-4) < tab.rows[0].mesh_error / tab.limit
+    assert rel[0] < 0 < rel[1]  # the sign change: end layers (+a delta) against bulk (-b delta^2)
+    assert tab.rows[0].order is None and tab.rows[2].order < 0
+    with pytest.raises(ValueError, match="kappa"):
+        plates.bending_strip_table("svk", 1.0, 1.0, 0.0)
+
+
+@pytest.mark.parametrize("model, lam, kappa, a, b", [("svk", 1.0, 2.0, 0.0122, -0.203),
+                                                      ("lecture", 3.0, 1.0, 0.0391, -0.080)])
+def test_bending_strip_expansion_coefficients(model, lam, kappa, a, b):
+    """a (end layers) depends on the moduli only: svk 0.0125 +- 0.0004 (kappa = 1),
+    0.0122 +- 0.0005 (kappa = 2); lecture 0.0391 +- 0.0005, 0.0388 +- 0.0006. b is a fit
+    (it depends on kappa: the two-term expansion is incomplete). Measured with five
+    thicknesses L/10 ... L/160; here three (L/20, L/40, L/80), tolerances about 3 x the
+    five-point uncertainty plus the change from dropping points."""
+    tab = plates.bending_strip_table(model, 1.0, lam, kappa, deltas=(1 / 20, 1 / 40, 1 / 80))
+    assert abs(tab.a - a) < 0.003
+    assert abs(tab.b - b) < 0.06
+    for r in tab.rows:
+        assert r.mesh_error / tab.limit < 0.1 * abs(r.rel_error)
