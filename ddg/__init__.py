@@ -51,6 +51,9 @@ module                           what it holds (chapter)
                                  envelopes, minimizers), the Friesecke–James–Müller
                                  expansion with sympy, the membrane limit and its loss of
                                  convexity (Γ-convergence and thin limits)
+:mod:`ddg.shells`                discrete shells: membrane and hinge bending energies of a
+                                 deformation with exact gradients and Hessian blocks
+                                 (Discrete shells)
 :mod:`ddg.plotting`              figures (PyVista off screen, interactive plotly views)
 :mod:`ddg.exercises`             the exercise checker
 ===============================  ============================================================
@@ -209,7 +212,7 @@ from .convergence import (
     normal_deviation,
     weak_mean_curvature_error,
 )
-from . import cells, convergence, curvature, datastructures, elasticity, exercises, functions, gamma_convergence, geometry, io, laplacians, mesh, plates, quality, shapes, subdivision, surfaces  # noqa: E402
+from . import cells, convergence, curvature, datastructures, elasticity, exercises, functions, gamma_convergence, geometry, io, laplacians, mesh, plates, quality, shapes, shells, subdivision, surfaces  # noqa: E402
 
 __version__ = "0.1.0"
 
@@ -322,6 +325,7 @@ __all__ = [
     "schwarz_lantern",
     "shape_operator_mean_curvature",
     "shapes",
+    "shells",
     "smooth",
     "solve_poisson",
     "steiner_edge_mean_curvature",

@@ -1,0 +1,1276 @@
+r"""Discrete shells (chapter 'Discrete shells', lecture 004 §4.4).
+
+A discrete shell :math:`S` is a triangle mesh ``(V, F)``; a deformation :math:`\tilde S` of it
+is a second vertex array ``V_def`` with the *same* ``F`` (dense correspondence, Def. 4.6).
+Every energy here is a function :math:`W[S, \tilde S]` of the reference shell ``V_ref`` (first
+argument) and the deformed shell ``V_def`` (second argument):
+
+=========================  ==========================================================
+:func:`membrane_energy`    :math:`\sum_f a_f\,W_{\mathrm{mem}}(G_f^{-1}\tilde G_f)`, the
+                           hyperelastic membrane energy (Discrete membrane model)
+:func:`bending_energy`     :math:`\sum_e (\theta_e - \tilde\theta_e)^2\,|e|^2/d_e`, the
+                           "Discrete Shells" hinge energy (Grinspun et al. 2003)
+:func:`shell_energy`       :math:`W_{\mathrm{mem}} + \gamma\,W_{\mathrm{bend}}`, the discrete
+                           dissimilarity measure (Def. 4.7)
+:func:`membrane_density`   :math:`W_{\mathrm{mem}}(A)` of a distortion tensor (the
+                           lecture's formula with its typos corrected)
+:func:`dihedral_angle_derivatives`  signed dihedral angle of every interior edge with its
+                           exact gradient and Hessian w.r.t. the four flap vertices
+=========================  ==========================================================
+
+The shape-operator bending energy of the lecture, :math:`\sum_f a_f[\alpha\operatorname{tr}
+((S_f - \tilde S_f)^2) + \beta(\operatorname{tr}(S_f - \tilde S_f))^2]`, is not implemented
+here (the hinge energy is its simplified model for isometric deformations).
+
+Derivatives
+-----------
+All three energies take ``derivatives=`` a name or a tuple of names from
+
+* ``"value"``  — :math:`W` (float),
+* ``"grad1"``  — :math:`\partial_1 W`, w.r.t. ``V_ref``, ``(n, 3)`` like ``V``,
+* ``"grad2"``  — :math:`\partial_2 W`, w.r.t. ``V_def``, ``(n, 3)``,
+* ``"hess11"`` — :math:`\partial_1^2 W`, ``(3n, 3n)`` symmetric,
+* ``"hess22"`` — :math:`\partial_2^2 W`, ``(3n, 3n)`` symmetric,
+* ``"hess12"`` — :math:`\partial_1\partial_2 W`, ``(3n, 3n)``, entry
+  ``[3 a + k, 3 b + l]`` = :math:`\partial^2 W/\partial (V_{\mathrm{ref}})_{ak}\,\partial
+  (V_{\mathrm{def}})_{bl}` (rows: reference, columns: deformed; its transpose is
+  :math:`\partial_2\partial_1 W`),
+
+and return a dict with exactly those keys (``derivatives=None``, the default, returns the
+value alone). Row and column ``3 v + k`` belong to coordinate ``k`` of vertex ``v``. Every
+derivative is closed form (chain rule through the formulas below), never a finite difference.
+
+Hessians are ``scipy.sparse.csr_matrix`` on one sparsity pattern per connectivity: the
+3 × 3 blocks of vertex pairs that share a face, plus the two opposite vertices ``(k, l)`` of
+every interior edge (the flap), and the diagonal. Pass a :class:`~ddg.Topology` as ``F`` to
+build the pattern once and keep it (cached on the Topology, like the Laplacian patterns of
+:mod:`ddg.laplacians`): every later assembly only fills a new data array in place (one
+``bincount`` into the cached slots, no COO → CSR conversion). All Hessians share that pattern,
+so they add entry-wise; the membrane Hessians store explicit zeros at the flap pairs. The
+cached scatter slots cost 324 bytes per face and 576 bytes per interior edge (int32).
+
+``value``, ``grad2`` and ``hess22`` (the simulation path: the reference fixed, the deformed
+shell moving) run in compiled kernels (Numba) in this module; every other request runs the
+whole-array NumPy formulas, which are the readable twins the tests compare the kernels with.
+
+Units: :math:`W_{\mathrm{mem}}` has units of :math:`\mu` times area (length²); the hinge
+energy is dimensionless (scale-invariant), so :math:`\gamma` has units of length², as the
+lecture's :math:`\gamma \approx \delta^2` (thickness²) says.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from .errors import MeshError
+from .geometry import dihedral_angles
+from .mesh import Topology, _listing, as_faces, as_vertices
+
+__all__ = [
+    "bending_energy",
+    "DERIVATIVES",
+    "dihedral_angle_derivatives",
+    "membrane_density",
+    "membrane_energy",
+    "shell_energy",
+]
+
+#: The names ``derivatives=`` accepts, in this order in every returned dict.
+DERIVATIVES = ("value", "grad1", "grad2", "hess11", "hess22", "hess12")
+
+# D maps the corners (x_i, x_j, x_k) of a face to its two edges (e1, e2) = (x_j - x_i, x_k - x_i):
+# [e1 e2] = [x_i x_j x_k] D
+_D = np.array([[-1.0, -1.0], [1.0, 0.0], [0.0, 1.0]])
+_I3 = np.eye(3)
+# d^2 g / dp^2 for g = a c - b^2, p = (a, b, c) = (G11, G12, G22); also d^2 T / dp dp~
+_M = np.array([[0.0, 0.0, 1.0], [0.0, -2.0, 0.0], [1.0, 0.0, 0.0]])
+
+
+# --------------------------------------------------------------------------------------
+# input
+# --------------------------------------------------------------------------------------
+
+def _positive_scalar(x, name, allow_zero=False):
+    try:
+        value = float(x)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a finite number, got {x!r}") from None
+    if np.ndim(x) != 0 or not np.isfinite(value):
+        raise ValueError(f"{name} must be a finite number, got {x!r}")
+    if value < 0 or (value == 0 and not allow_zero):
+        raise ValueError(f"{name} must be {'non-negative' if allow_zero else 'positive'}, got {x!r}")
+    return value
+
+
+def _check_moduli(mu, lam):
+    mu = _positive_scalar(mu, "mu")
+    try:
+        lam_v = float(lam)
+    except (TypeError, ValueError):
+        raise ValueError(f"lam must be a finite number, got {lam!r}") from None
+    if np.ndim(lam) != 0 or not np.isfinite(lam_v):
+        raise ValueError(f"lam must be a finite number, got {lam!r}")
+    if lam_v < 0:
+        raise ValueError(f"lam must be non-negative (the log-det term needs mu/2 + lam/4 > 0 and "
+                         f"a convex area term), got {lam!r}")
+    return mu, lam_v
+
+
+def _check_derivatives(derivatives):
+    if derivatives is None:
+        return None
+    names = (derivatives,) if isinstance(derivatives, str) else tuple(derivatives)
+    bad = [d for d in names if not isinstance(d, str) or d not in DERIVATIVES]
+    if bad or not names:
+        raise ValueError(f"derivatives must be names from {DERIVATIVES}, got {derivatives!r}")
+    return tuple(d for d in DERIVATIVES if d in names)
+
+
+def _shells(V_ref, V_def, F):
+    """Checked ``(X, Y, topo)``: reference and deformed positions, float64 ``(n, 3)``."""
+    if isinstance(F, Topology):
+        topo = F
+    else:
+        X = as_vertices(V_ref)
+        topo = Topology(as_faces(F, X.shape[0]), X.shape[0])
+    X = as_vertices(V_ref, topo.n_vertices)
+    try:
+        Y = as_vertices(V_def, topo.n_vertices)
+    except MeshError as err:
+        raise MeshError(f"V_def: {err}") from None
+    return X, Y, topo
+
+
+def _gram(E1, E2):
+    """``(p, q)``: ``p = (|e1|^2, e1.e2, |e2|^2)`` ``(m, 3)`` and ``q = |e1 x e2|^2 = det G``.
+
+    ``det G`` is taken from the cross product, not from ``a c - b^2``, which cancels."""
+    p = np.stack([np.einsum("fi,fi->f", E1, E1), np.einsum("fi,fi->f", E1, E2),
+                  np.einsum("fi,fi->f", E2, E2)], axis=1)
+    N = np.cross(E1, E2)
+    return p, np.einsum("fi,fi->f", N, N)
+
+
+def _gram_jacobian(E1, E2):
+    r"""``J`` ``(m, 3, 9)``: :math:`\partial p_q / \partial x_{c,d}` (column ``3 c + d``) for the
+    corners ``c`` of the face, ``p = (|e_1|^2, e_1\cdot e_2, |e_2|^2)``, ``e_1 = x_1 - x_0``,
+    ``e_2 = x_2 - x_0`` (so :math:`\partial/\partial x_0 = -\partial/\partial e_1 -
+    \partial/\partial e_2`)."""
+    m = E1.shape[0]
+    J = np.zeros((m, 3, 3, 3))
+    J[:, 0, 1] = 2 * E1
+    J[:, 1, 1] = E2
+    J[:, 1, 2] = E1
+    J[:, 2, 2] = 2 * E2
+    J[:, :, 0] = -(J[:, :, 1] + J[:, :, 2])
+    return J.reshape(m, 3, 9)
+
+
+def _gram_curvature(w):
+    r"""``sum_q w_q d^2 p_q / dx^2`` ``(m, 9, 9)`` for weights ``w`` ``(m, 3)``.
+
+    :math:`\partial^2 p / \partial e^2` is constant: ``2 I`` (a, on e1 e1), ``I`` (b, on
+    e1 e2 and e2 e1), ``2 I`` (c, on e2 e2); so the sum is :math:`(D W_2 D^\top)\otimes I_3`
+    with :math:`W_2 = \begin{pmatrix}2w_a & w_b\\ w_b & 2w_c\end{pmatrix}`."""
+    m = w.shape[0]
+    W2 = np.empty((m, 2, 2))
+    W2[:, 0, 0] = 2 * w[:, 0]
+    W2[:, 0, 1] = W2[:, 1, 0] = w[:, 1]
+    W2[:, 1, 1] = 2 * w[:, 2]
+    C = _D @ W2 @ _D.T  # (m, 3, 3)
+    out = np.zeros((m, 3, 3, 3, 3))
+    for d in range(3):
+        out[:, :, d, :, d] = C
+    return out.reshape(m, 9, 9)
+
+
+def _chain(J1, g, H, J2=None):
+    """``J1^T H J2`` ``(m, 9, 9)`` from p-space ``H`` ``(m, 3, 3)``, plus the curvature term of
+    the weights ``g`` (``sum_q g_q d^2 p_q``) when ``g`` is given."""
+    J2 = J1 if J2 is None else J2
+    out = np.matmul(J1.transpose(0, 2, 1), np.matmul(H, J2))
+    if g is not None:
+        out += _gram_curvature(g)
+    return out
+
+
+# --------------------------------------------------------------------------------------
+# the sparsity pattern of the Hessians, cached per Topology
+# --------------------------------------------------------------------------------------
+
+class _ShellPattern:
+    """CSR pattern (3 × 3 blocks) of face pairs, flap pairs ``(k, l)`` and the diagonal.
+
+    ``face_slots`` ``(m, 9, 9)`` and ``hinge_slots`` ``(n_i, 12, 12)`` hold the position in
+    the data array of every entry of an element Hessian (dof ``3 c + d`` of corner ``c`` of
+    the face, of slot ``c`` of the flap ``(i, j, k, l)``); they are built on first use.
+    Block columns are sorted within every block row, so scalar columns are sorted too.
+    """
+
+    __slots__ = ("n", "bptr", "bkeys", "indptr", "indices", "nnz", "_F", "_flaps", "_face",
+                 "_hinge")
+
+    def __init__(self, topo: Topology):
+        n = topo.n_vertices
+        inner = topo.interior_edges
+        fl = topo.edge_flaps[inner]
+        pairs = [topo.edges, fl[:, 2:4]]
+        a = np.concatenate([p[:, 0] for p in pairs] + [p[:, 1] for p in pairs] + [np.arange(n)])
+        b = np.concatenate([p[:, 1] for p in pairs] + [p[:, 0] for p in pairs] + [np.arange(n)])
+        keys = np.unique(a * n + b)
+        rows = keys // n
+        cols = keys % n
+        cnt = np.bincount(rows, minlength=n)
+        bptr = np.zeros(n + 1, dtype=np.int64)
+        np.cumsum(cnt, out=bptr[1:])
+        nnz = 9 * int(bptr[-1])
+        idx_t = np.int32 if max(nnz, 3 * n) < 2**31 else np.int64
+        # scalar rows 3 a + k: 3 cnt[a] entries each, columns 3 b + l of the blocks in order
+        indptr = np.zeros(3 * n + 1, dtype=np.int64)
+        np.cumsum(np.repeat(3 * cnt, 3), out=indptr[1:])
+        block_of_row = np.repeat(np.arange(n), 3)
+        start = bptr[block_of_row]
+        stop = bptr[block_of_row + 1]
+        lens = stop - start
+        # block index of every scalar entry, row by row
+        offs = np.arange(nnz) - np.repeat(indptr[:-1], 3 * lens)
+        blk = np.repeat(start, 3 * lens) + offs // 3
+        indices = 3 * cols[blk] + offs % 3
+        self.n, self.bptr, self.bkeys, self.nnz = n, bptr, keys, nnz
+        self.indptr = indptr.astype(idx_t)
+        self.indices = indices.astype(idx_t)
+        self._F, self._flaps = topo.F, fl
+        self._face = self._hinge = None
+
+    def _slots(self, verts: np.ndarray) -> np.ndarray:
+        """Data positions ``(e, 3 s, 3 s)`` of every element Hessian over vertices ``verts``."""
+        n = self.n
+        s = verts.shape[1]
+        va = verts[:, :, None]
+        vb = verts[:, None, :]
+        p = np.searchsorted(self.bkeys, va * n + vb)  # block position of (a, b)
+        base = 9 * self.bptr[va] + 3 * (p - self.bptr[va])  # entry (3a + 0, 3b + 0)
+        rowlen = 3 * (self.bptr[va + 1] - self.bptr[va])
+        k = np.arange(3)
+        out = (base[:, :, None, :, None] + k[None, None, :, None, None] * rowlen[:, :, None, :, None]
+               + k[None, None, None, None, :])
+        dt = self.indices.dtype
+        return np.ascontiguousarray(out.reshape(-1, 3 * s, 3 * s).astype(dt))
+
+    @property
+    def face_slots(self):
+        if self._face is None:
+            self._face = self._slots(self._F)
+        return self._face
+
+    @property
+    def hinge_slots(self):
+        if self._hinge is None:
+            self._hinge = self._slots(self._flaps)
+        return self._hinge
+
+    def assemble(self, parts) -> sp.csr_matrix:
+        """The matrix of the element Hessians ``parts = [(slots, H), ...]`` summed."""
+        data = np.zeros(self.nnz)
+        for slots, H in parts:
+            if H.size:
+                data += np.bincount(slots.reshape(-1), weights=H.reshape(-1), minlength=self.nnz)
+        return self.matrix(data)
+
+    def matrix(self, data) -> sp.csr_matrix:
+        """The CSR matrix of this pattern with the data array ``data`` (not copied)."""
+        A = sp.csr_matrix((data, self.indices, self.indptr), shape=(3 * self.n, 3 * self.n),
+                          copy=False)
+        A.has_sorted_indices = True
+        return A
+
+
+def _pattern(topo: Topology) -> _ShellPattern:
+    return topo._cached("shell_pattern", lambda: _ShellPattern(topo))
+
+
+def _vertex_sum(n, verts, g):
+    """Scatter element gradients ``g`` ``(e, s, 3)`` on vertices ``verts`` ``(e, s)`` to ``(n, 3)``."""
+    out = np.empty((n, 3))
+    idx = verts.reshape(-1)
+    for d in range(3):
+        out[:, d] = np.bincount(idx, weights=g[:, :, d].reshape(-1), minlength=n)
+    return out
+
+
+# --------------------------------------------------------------------------------------
+# membrane energy
+# --------------------------------------------------------------------------------------
+
+def membrane_density(A, mu=1.0, lam=1.0) -> np.ndarray:
+    r"""The membrane density :math:`W_{\mathrm{mem}}(A)` of a distortion tensor.
+
+    .. math::
+        W_{\mathrm{mem}}(A) = \frac{\mu}{2}\operatorname{tr}A + \frac{\lambda}{4}\det A
+        - \Bigl(\frac{\mu}{2} + \frac{\lambda}{4}\Bigr)\log\det A - \mu - \frac{\lambda}{4}
+
+    Lecture 004 prints ":math:`\frac{\mu}{2}\ln A + \frac14\det A - (\frac{\mu}{2} + \frac14)
+    \log\det A - \mu - \frac14`": "ln" is the trace and the three ":math:`\frac14`" are
+    :math:`\frac{\lambda}{4}` — only so is :math:`W_{\mathrm{mem}}(\mathbb 1) = 0` and
+    :math:`\partial_A W_{\mathrm{mem}}(\mathbb 1) = \frac{\mu}{2}\mathbb 1 + \frac{\lambda}{4}
+    \mathbb 1 - (\frac{\mu}{2} + \frac{\lambda}{4})\mathbb 1 = 0` for every :math:`\mu,
+    \lambda` (the lecture's remark). :math:`\operatorname{tr}A` controls the change of
+    lengths, :math:`\det A` that of area; :math:`W \to +\infty` as :math:`\det A \to 0`.
+
+    Parameters
+    ----------
+    A : (..., 2, 2) array_like
+        Distortion tensors :math:`G^{-1}\tilde G` (similar to a symmetric positive definite
+        matrix, so :math:`\det A > 0` for an admissible deformation).
+    mu, lam : float
+        Lamé-type moduli, :math:`\mu > 0`, :math:`\lambda \ge 0`.
+
+    Returns
+    -------
+    W : (...) float array
+        ``+inf`` where :math:`\det A \le 0` (a collapsed or inverted face), never NaN.
+
+    Examples
+    --------
+    >>> import numpy as np, ddg
+    >>> float(ddg.shells.membrane_density(np.eye(2), 1.0, 1.0))
+    0.0
+    """
+    mu, lam = _check_moduli(mu, lam)
+    A = np.asarray(A, dtype=float)
+    if A.ndim < 2 or A.shape[-2:] != (2, 2):
+        raise ValueError(f"A must have shape (..., 2, 2), got {A.shape}")
+    if not np.isfinite(A).all():
+        raise ValueError("A has NaN or infinite entries")
+    tr = A[..., 0, 0] + A[..., 1, 1]
+    det = A[..., 0, 0] * A[..., 1, 1] - A[..., 0, 1] * A[..., 1, 0]
+    ok = det > 0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        W = (0.5 * mu * tr + 0.25 * lam * det - (0.5 * mu + 0.25 * lam) * np.log(np.where(ok, det, 1.0))
+             - mu - 0.25 * lam)
+    return np.where(ok, W, np.inf)
+
+
+def _face_frames(X, F):
+    E1 = X[F[:, 1]] - X[F[:, 0]]
+    E2 = X[F[:, 2]] - X[F[:, 0]]
+    return E1, E2
+
+
+def _membrane_parts(X, Y, topo, mu, lam, want):
+    """Value and element derivatives of the membrane energy (see :func:`membrane_energy`)."""
+    F = topo.F
+    c1, c2, c3, c0 = 0.5 * mu, 0.25 * lam, 0.5 * mu + 0.25 * lam, mu + 0.25 * lam
+    E1, E2 = _face_frames(X, F)
+    p, g = _gram(E1, E2)
+    if not (g > 0).all():
+        raise MeshError(f"the membrane energy is undefined on zero-area reference faces "
+                        f"{_listing(np.flatnonzero(~(g > 0)))}")
+    Et1, Et2 = _face_frames(Y, F)
+    pt, gt = _gram(Et1, Et2)
+    out = {}
+    collapsed = ~(gt > 0)
+    if collapsed.any():
+        if want != {"value"}:
+            raise ValueError(f"the membrane energy is +inf, its derivatives undefined: the "
+                             f"deformed faces {_listing(np.flatnonzero(collapsed))} have zero area")
+        out["value"] = np.inf
+        return out
+    # T = <adj G, G~> so that tr(G^-1 G~) = T / g;  det(G^-1 G~) = g~ / g
+    a, b, c = p[:, 0], p[:, 1], p[:, 2]
+    at, bt, ct = pt[:, 0], pt[:, 1], pt[:, 2]
+    T = c * at - 2 * b * bt + a * ct
+    rg = np.sqrt(g)
+    logr = np.log(gt / g)
+    if "value" in want:
+        out["value"] = float(np.sum(0.5 * rg * (c1 * T / g + c2 * gt / g - c3 * logr - c0)))
+    if want == {"value"}:
+        return out
+    # phi(g, T, g~) = 1/2 c1 T g^-1/2 + 1/2 c2 g~ g^-1/2 + 1/2 g^1/2 (c3 log(g/g~) - c0)
+    ig = 1.0 / g
+    phi_T = 0.5 * c1 / rg
+    phi_gt = 0.5 * c2 / rg - 0.5 * c3 * rg / gt
+    s = c1 * T + c2 * gt
+    phi_g = -0.25 * s * ig / rg + 0.25 / rg * (-c3 * logr - c0 + 2 * c3)
+    dg = np.stack([c, -2 * b, a], axis=1)          # d g / dp
+    dgt = np.stack([ct, -2 * bt, at], axis=1)      # d g~ / dp~
+    dT1 = dgt                                       # d T / dp  = (c~, -2 b~, a~)
+    dT2 = dg                                        # d T / dp~ = (c, -2 b, a)
+    need1 = bool(want & {"grad1", "hess11", "hess12"})
+    need2 = bool(want & {"grad2", "hess22", "hess12"})
+    w1 = phi_g[:, None] * dg + phi_T[:, None] * dT1 if need1 else None   # dW / dp
+    w2 = phi_gt[:, None] * dgt + phi_T[:, None] * dT2 if need2 else None  # dW / dp~
+    J1 = _gram_jacobian(E1, E2) if need1 else None
+    J2 = _gram_jacobian(Et1, Et2) if need2 else None
+    if "grad1" in want:
+        out["grad1"] = np.matmul(w1[:, None, :], J1).reshape(-1, 3, 3)
+    if "grad2" in want:
+        out["grad2"] = np.matmul(w2[:, None, :], J2).reshape(-1, 3, 3)
+    if want & {"hess11", "hess12"}:
+        phi_Tg = -0.25 * c1 * ig / rg
+    if "hess11" in want:
+        phi_gg = 0.375 * s * ig * ig / rg - 0.125 * ig / rg * (-c3 * logr - c0)
+        H = (phi_gg[:, None, None] * dg[:, :, None] * dg[:, None, :]
+             + phi_Tg[:, None, None] * (dg[:, :, None] * dT1[:, None, :] + dT1[:, :, None] * dg[:, None, :])
+             + phi_g[:, None, None] * _M)
+        out["hess11"] = _chain(J1, w1, H)
+    if "hess22" in want:
+        phi_gtgt = 0.5 * c3 * rg / (gt * gt)
+        H = phi_gtgt[:, None, None] * dgt[:, :, None] * dgt[:, None, :] + phi_gt[:, None, None] * _M
+        out["hess22"] = _chain(J2, w2, H)
+    if "hess12" in want:
+        phi_ggt = -0.25 * c2 * ig / rg - 0.25 * c3 / (rg * gt)
+        H = (phi_ggt[:, None, None] * dg[:, :, None] * dgt[:, None, :]
+             + phi_Tg[:, None, None] * dg[:, :, None] * dT2[:, None, :]
+             + phi_T[:, None, None] * _M)
+        out["hess12"] = _chain(J1, None, H, J2)
+    return out
+
+
+def _finish(parts_list, topo, names):
+    """Sum element parts ``[(weight, kind, parts), ...]`` into the requested outputs."""
+    n = topo.n_vertices
+    res = {}
+    for name in names:
+        if name == "value":
+            res[name] = float(sum(w * p["value"] for w, _, p in parts_list))
+        elif name.startswith("grad"):
+            g = np.zeros((n, 3))
+            for w, kind, p in parts_list:
+                verts = topo.F if kind == "face" else p["flaps"]
+                if p[name].size:
+                    g += w * _vertex_sum(n, verts, p[name])
+            res[name] = g
+        else:
+            pat = _pattern(topo)
+            parts = []
+            for w, kind, p in parts_list:
+                slots = pat.face_slots if kind == "face" else pat.hinge_slots
+                parts.append((slots, p[name] if w == 1.0 else w * p[name]))
+            res[name] = pat.assemble(parts)
+    return res
+
+
+def membrane_energy(V_ref, V_def, F, mu=1.0, lam=1.0, *, derivatives=None):
+    r"""Discrete membrane energy :math:`W_{\mathrm{mem}}[S, \tilde S]` and its derivatives.
+
+    .. math::
+        W_{\mathrm{mem}}[S, \tilde S] = \sum_{f} a_f\, W_{\mathrm{mem}}\bigl(G_f^{-1}\tilde G_f\bigr),
+        \qquad G_f = [e_1\ e_2]^\top [e_1\ e_2],\quad e_1 = x_j - x_i,\ e_2 = x_k - x_i,
+
+    for ``F[f] = (i, j, k)``, :math:`\tilde G_f` the same on the deformed shell, :math:`a_f`
+    the area of the *reference* face and :math:`W_{\mathrm{mem}}` the density of
+    :func:`membrane_density` (one-point quadrature is exact: the distortion tensor is constant
+    on a face). :math:`\operatorname{tr}(G^{-1}\tilde G)` and :math:`\det(G^{-1}\tilde G)`
+    do not depend on the frame of the face, so this edge frame gives the same energy as any
+    other (e.g. :func:`ddg.face_metric`'s).
+
+    Parameters
+    ----------
+    V_ref, V_def : (n, 3) array_like
+        Reference shell :math:`S` and deformed shell :math:`\tilde S`.
+    F : (m, 3) int array_like or Topology
+        Shared connectivity; a :class:`~ddg.Topology` keeps the Hessian pattern cached.
+    mu, lam : float
+        :math:`\mu > 0`, :math:`\lambda \ge 0` (units: energy per area).
+    derivatives : str or tuple of str, optional
+        Names from :data:`DERIVATIVES` (see the module docstring); ``None`` returns the value.
+
+    Returns
+    -------
+    W : float, or dict
+        :math:`W \ge 0`, units :math:`\mu` × length²; ``+inf`` if a deformed face has zero
+        area (:math:`\det\tilde G_f = 0`). Gradients ``(n, 3)``; Hessians ``(3n, 3n)`` CSR.
+
+    Raises
+    ------
+    MeshError
+        Bad ``V``/``F`` (the validation policy of :mod:`ddg.mesh`), zero-area reference faces.
+    ValueError
+        Bad moduli or derivative names; derivatives requested where a deformed face has
+        zero area (the energy is infinite there).
+
+    Notes
+    -----
+    With :math:`p = (a, b, c) = (G_{11}, G_{12}, G_{22})`, :math:`g = \det G`,
+    :math:`T = \langle \operatorname{adj} G, \tilde G\rangle = c\tilde a - 2b\tilde b + a\tilde c`
+    (so :math:`\operatorname{tr}A = T/g`, :math:`\det A = \tilde g/g`), each face contributes
+
+    .. math::
+        \varphi(g, T, \tilde g) = \tfrac{\mu}{4}\,T g^{-1/2} + \tfrac{\lambda}{8}\,\tilde g g^{-1/2}
+        + \tfrac12 g^{1/2}\bigl(c_3\log(g/\tilde g) - c_0\bigr),
+        \quad c_3 = \tfrac{\mu}{2} + \tfrac{\lambda}{4},\ c_0 = \mu + \tfrac{\lambda}{4} .
+
+    Derivatives follow by the chain rule :math:`(g, T, \tilde g) \to (p, \tilde p) \to` corner
+    positions, with :math:`\partial g/\partial p = (c, -2b, a)`, :math:`\partial^2 T/\partial
+    p\,\partial\tilde p = \partial^2 g/\partial p^2`, :math:`\partial p/\partial e_1 = (2e_1,
+    e_2, 0)`, :math:`\partial p/\partial e_2 = (0, e_1, 2e_2)` and the constant second
+    derivatives of :math:`p`. :math:`\det\tilde G` is evaluated as :math:`|\tilde e_1\times
+    \tilde e_2|^2` (no cancellation).
+
+    Examples
+    --------
+    >>> import numpy as np, ddg
+    >>> V, F = ddg.grid(3, 3)
+    >>> ddg.shells.membrane_energy(V, V, F)
+    0.0
+    >>> round(ddg.shells.membrane_energy(V, 1.1 * V, F), 6)    # isotropic stretch by 10 %
+    0.040094
+    """
+    mu, lam = _check_moduli(mu, lam)
+    names = _check_derivatives(derivatives)
+    X, Y, topo = _shells(V_ref, V_def, F)
+    return _evaluate(X, Y, topo, names, (mu, lam), None)
+
+
+# --------------------------------------------------------------------------------------
+# dihedral angles and their derivatives
+# --------------------------------------------------------------------------------------
+
+def _skew(u):
+    """``[u]_x`` ``(e, 3, 3)``: ``[u]_x v = u x v``."""
+    S = np.zeros(u.shape[:-1] + (3, 3))
+    S[..., 0, 1], S[..., 0, 2] = -u[..., 2], u[..., 1]
+    S[..., 1, 0], S[..., 1, 2] = u[..., 2], -u[..., 0]
+    S[..., 2, 0], S[..., 2, 1] = -u[..., 1], u[..., 0]
+    return S
+
+
+def _hinge_derivatives(X, flaps, hessian):
+    """``theta, dtheta (e, 4, 3), d2theta (e, 12, 12) or None`` on the flaps ``(i, j, k, l)``."""
+    xi, xj, xk, xl = (X[flaps[:, c]] for c in range(4))
+    e = xj - xi
+    L2 = np.einsum("ei,ei->e", e, e)
+    le = np.sqrt(L2)
+    N0 = np.cross(e, xk - xi)           # face (i, j, k)
+    N1 = np.cross(xi - xj, xl - xj)     # face (j, i, l)
+    q0 = np.einsum("ei,ei->e", N0, N0)
+    q1 = np.einsum("ei,ei->e", N1, N1)
+    theta = np.arctan2(np.einsum("ei,ei->e", np.cross(N0, N1), e) / le, np.einsum("ei,ei->e", N0, N1))
+    u0 = (le / q0)[:, None] * N0
+    u1 = (le / q1)[:, None] * N1
+    ak = np.einsum("ei,ei->e", xk - xi, e) / L2
+    al = np.einsum("ei,ei->e", xl - xi, e) / L2
+    gk, gl = -u0, -u1
+    gi = -(1 - ak)[:, None] * gk - (1 - al)[:, None] * gl
+    gj = -ak[:, None] * gk - al[:, None] * gl
+    grad = np.stack([gi, gj, gk, gl], axis=1)
+    if not hessian:
+        return theta, grad, None
+    ne = e.shape[0]
+    # d le / dx  (e, 12)
+    ehat = e / le[:, None]
+    dle = np.zeros((ne, 4, 3))
+    dle[:, 0], dle[:, 1] = -ehat, ehat
+    dle = dle.reshape(ne, 12)
+    # d N0 / dx, d N1 / dx  (e, 3, 12)
+    dN0 = np.zeros((ne, 3, 4, 3))
+    dN0[:, :, 0] = _skew(xk - xj)
+    dN0[:, :, 1] = -_skew(xk - xi)
+    dN0[:, :, 2] = _skew(e)
+    dN1 = np.zeros((ne, 3, 4, 3))
+    dN1[:, :, 1] = _skew(xl - xi)
+    dN1[:, :, 0] = -_skew(xl - xj)
+    dN1[:, :, 3] = -_skew(e)
+    dN0 = dN0.reshape(ne, 3, 12)
+    dN1 = dN1.reshape(ne, 3, 12)
+
+    def du(N, q, dN):  # d (le N / q): N dle^T / q + le (I / q - 2 N N^T / q^2) dN
+        P = (le / q)[:, None, None] * (_I3 - 2 * N[:, :, None] * N[:, None, :] / q[:, None, None])
+        return N[:, :, None] * (dle / q[:, None])[:, None, :] + np.matmul(P, dN)
+
+    Hk = -du(N0, q0, dN0)
+    Hl = -du(N1, q1, dN1)
+
+    def dalpha(y):  # d ((y - xi).e / |e|^2), y the opposite vertex in slot s
+        r = y - xi
+        Pr = (r - 2 * (np.einsum("ei,ei->e", r, e) / L2)[:, None] * e) / L2[:, None]
+        out = np.zeros((ne, 4, 3))
+        out[:, 0] = -e / L2[:, None] - Pr
+        out[:, 1] = Pr
+        return out
+
+    dak = dalpha(xk)
+    dak[:, 2] = e / L2[:, None]
+    dal = dalpha(xl)
+    dal[:, 3] = e / L2[:, None]
+    dak = dak.reshape(ne, 12)
+    dal = dal.reshape(ne, 12)
+    outer_k = gk[:, :, None] * dak[:, None, :]
+    outer_l = gl[:, :, None] * dal[:, None, :]
+    Hi = outer_k - (1 - ak)[:, None, None] * Hk + outer_l - (1 - al)[:, None, None] * Hl
+    Hj = -outer_k - ak[:, None, None] * Hk - outer_l - al[:, None, None] * Hl
+    H = np.concatenate([Hi, Hj, Hk, Hl], axis=1)
+    H = 0.5 * (H + H.transpose(0, 2, 1))
+    return theta, grad, H
+
+
+def dihedral_angle_derivatives(V, F, hessian: bool = True):
+    r"""Signed dihedral angle of every interior edge with its exact gradient and Hessian.
+
+    For the flap ``(i, j, k, l)`` of an interior edge (``Topology.edge_flaps``: face
+    ``(i, j, k)`` traverses ``i -> j``, face ``(j, i, l)`` traverses ``j -> i``) let
+    :math:`e = x_j - x_i`, :math:`N_0 = e\times(x_k - x_i)`, :math:`N_1 = (x_i - x_j)\times
+    (x_l - x_j)` (:math:`|N| = 2A`). The angle is that of :func:`ddg.dihedral_angles` with
+    ``signed=True`` (positive on a ridge, 0 when flat),
+    :math:`\theta = \operatorname{atan2}\bigl((N_0\times N_1)\cdot e/|e|,\ N_0\cdot N_1\bigr)`,
+    and (Bridson et al. 2003; Tamstorf & Grinspun 2013)
+
+    .. math::
+        \nabla_k\theta = -\frac{|e|}{|N_0|^2}N_0 = -\frac{|e|}{2A_0}n_0,\quad
+        \nabla_l\theta = -\frac{|e|}{|N_1|^2}N_1,\quad
+        \nabla_i\theta = -(1-\alpha_k)\nabla_k\theta - (1-\alpha_l)\nabla_l\theta,\quad
+        \nabla_j\theta = -\alpha_k\nabla_k\theta - \alpha_l\nabla_l\theta,
+
+    with :math:`\alpha_v = (x_v - x_i)\cdot e/|e|^2` (moving a wing tip along its face normal
+    flattens a ridge; the four gradients sum to zero and have zero torque). The Hessian is the
+    Jacobian of these expressions by the chain rule, with :math:`\partial N_0/\partial(x_i,
+    x_j, x_k) = ([x_k - x_j]_\times, -[x_k - x_i]_\times, [e]_\times)`,
+    :math:`\partial(|e|N/|N|^2) = N\,\partial|e|^\top/|N|^2 + |e|(I - 2\hat n\hat n^\top)
+    \partial N/|N|^2` and :math:`\partial\alpha_k/\partial(x_i, x_j, x_k) = (-e - P r_k,\
+    P r_k,\ e)/|e|^2`, :math:`r_k = x_k - x_i`, :math:`P = I - 2\hat e\hat e^\top`; it is
+    symmetric up to rounding and returned symmetrized. All of it stays finite through flat
+    configurations (no :math:`\arccos`, no division by :math:`\sin\theta`).
+
+    Parameters
+    ----------
+    V : (n, 3) array_like
+    F : (m, 3) int array_like or Topology
+    hessian : bool
+        Also return the Hessians.
+
+    Returns
+    -------
+    theta : (n_i,) float array
+        Radians, for ``Topology.interior_edges`` in order.
+    dtheta : (n_i, 4, 3) float array
+        :math:`\nabla\theta` w.r.t. ``x_i, x_j, x_k, x_l`` (units 1/length).
+    d2theta : (n_i, 12, 12) float array or None
+        Row/column ``3 s + d``: coordinate ``d`` of flap slot ``s`` (units 1/length²).
+
+    Raises
+    ------
+    MeshError
+        Bad input, or a zero-area face next to an interior edge (the angle is undefined).
+
+    Examples
+    --------
+    >>> import numpy as np, ddg
+    >>> V, F = ddg.tetrahedron()
+    >>> theta, dtheta, _ = ddg.shells.dihedral_angle_derivatives(V, F, hessian=False)
+    >>> bool(np.allclose(theta, ddg.dihedral_angles(V, F, signed=True)))
+    True
+    >>> bool(np.allclose(dtheta.sum(axis=1), 0))     # translation invariance
+    True
+    """
+    if isinstance(F, Topology):
+        topo = F
+        X = as_vertices(V, topo.n_vertices)
+    else:
+        X = as_vertices(V)
+        topo = Topology(as_faces(F, X.shape[0]), X.shape[0])
+    flaps = topo.edge_flaps[topo.interior_edges]
+    _check_hinge_faces(X, topo, "the dihedral angle", MeshError)
+    return _hinge_derivatives(X, flaps, hessian)
+
+
+def _check_hinge_faces(X, topo, what, error):
+    E1, E2 = _face_frames(X, topo.F)
+    _, q = _gram(E1, E2)
+    bad = ~(q > 0)
+    if bad.any():
+        raise error(f"{what} is undefined on zero-area faces {_listing(np.flatnonzero(bad))}")
+    return q
+
+
+# --------------------------------------------------------------------------------------
+# hinge bending energy
+# --------------------------------------------------------------------------------------
+
+def _area_derivatives(x0, x1, x2, order):
+    """Area ``A`` ``(e,)``, and for ``order >= 1`` ``dA`` ``(e, 3, 3)``, for ``order >= 2``
+    ``d2A`` ``(e, 9, 9)`` of the triangles ``(x0, x1, x2)``; ``A = sqrt(det G) / 2``."""
+    E1, E2 = x1 - x0, x2 - x0
+    p, g = _gram(E1, E2)
+    rg = np.sqrt(g)
+    if order == 0:
+        return 0.5 * rg, None, None
+    a, b, c = p[:, 0], p[:, 1], p[:, 2]
+    dg = np.stack([c, -2 * b, a], axis=1)
+    w = dg / (4 * rg)[:, None]                 # dA / dp
+    J = _gram_jacobian(E1, E2)
+    dA = np.matmul(w[:, None, :], J).reshape(-1, 3, 3)
+    if order == 1:
+        return 0.5 * rg, dA, None
+    H = _M[None] / (4 * rg)[:, None, None] - dg[:, :, None] * dg[:, None, :] / (8 * rg * g)[:, None, None]
+    return 0.5 * rg, dA, _chain(J, w, H)
+
+
+def _hinge_weight(X, flaps, order):
+    r"""``w = |e|^2 / d_e = 3 |e|^2 / (A_0 + A_1)``, ``dw`` ``(e, 12)`` (``order >= 1``),
+    ``d2w`` ``(e, 12, 12)`` (``order >= 2``), on the flaps ``(i, j, k, l)``."""
+    xi, xj, xk, xl = (X[flaps[:, c]] for c in range(4))
+    ne = xi.shape[0]
+    e = xj - xi
+    L = np.einsum("ei,ei->e", e, e)
+    A0, dA0, HA0 = _area_derivatives(xi, xj, xk, order)
+    A1, dA1, HA1 = _area_derivatives(xi, xj, xl, order)
+    S = A0 + A1
+    w = 3 * L / S
+    if order == 0:
+        return w, None, None
+    dL = np.zeros((ne, 4, 3))
+    dL[:, 0], dL[:, 1] = -2 * e, 2 * e
+    dS = np.zeros((ne, 4, 3))
+    dS[:, :3] += dA0
+    dS[:, :2] += dA1[:, :2]
+    dS[:, 3] += dA1[:, 2]
+    dL, dS = dL.reshape(ne, 12), dS.reshape(ne, 12)
+    dw = 3 * (dL / S[:, None] - (L / S**2)[:, None] * dS)
+    if order == 1:
+        return w, dw, None
+    HS = np.zeros((ne, 4, 3, 4, 3))
+    HS[:, :3, :, :3, :] += HA0.reshape(ne, 3, 3, 3, 3)
+    H1 = HA1.reshape(ne, 3, 3, 3, 3)
+    s1 = [0, 1, 3]
+    for r in range(3):
+        for c in range(3):
+            HS[:, s1[r], :, s1[c], :] += H1[:, r, :, c, :]
+    HS = HS.reshape(ne, 12, 12)
+    HL = np.zeros((4, 3, 4, 3))
+    for r, sr in ((0, 1.0), (1, -1.0)):
+        for c, sc in ((0, 1.0), (1, -1.0)):
+            HL[r, :, c, :] = 2 * sr * sc * _I3
+    HL = HL.reshape(1, 12, 12)
+    iS = (1 / S)[:, None, None]
+    d2w = 3 * (HL * iS - (dL[:, :, None] * dS[:, None, :] + dS[:, :, None] * dL[:, None, :]) * iS**2
+               + 2 * L[:, None, None] * dS[:, :, None] * dS[:, None, :] * iS**3
+               - L[:, None, None] * HS * iS**2)
+    return w, dw, d2w
+
+
+def _bending_parts(X, Y, topo, want):
+    inner = topo.interior_edges
+    flaps = topo.edge_flaps[inner]
+    _check_hinge_faces(X, topo, "the bending energy", MeshError)
+    out = {"flaps": flaps}
+    E1, E2 = _face_frames(Y, topo.F)
+    _, qt = _gram(E1, E2)
+    if not (qt > 0).all():
+        bad = _listing(np.flatnonzero(~(qt > 0)))
+        if want != {"value"}:
+            raise ValueError(f"the deformed dihedral angles are undefined on the zero-area "
+                             f"deformed faces {bad}: the bending energy is +inf there")
+        out["value"] = np.inf
+        return out
+    need1 = bool(want & {"grad1", "hess11", "hess12"})
+    need2 = bool(want & {"grad2", "hess22", "hess12"})
+    if need1:
+        th, dth, d2th = _hinge_derivatives(X, flaps, bool(want & {"hess11"}))
+    else:
+        th = dihedral_angles(X, topo, signed=True)[inner]
+    if need2:
+        tht, dtht, d2tht = _hinge_derivatives(Y, flaps, "hess22" in want)
+    else:
+        tht = dihedral_angles(Y, topo, signed=True)[inner]
+    w, dw, d2w = _hinge_weight(X, flaps, 2 if "hess11" in want else (1 if need1 else 0))
+    delta = th - tht
+    ne = flaps.shape[0]
+    if "value" in want:
+        out["value"] = float(np.sum(w * delta * delta))
+    if need1:
+        dth = dth.reshape(ne, 12)
+    if need2:
+        dtht = dtht.reshape(ne, 12)
+    wd = w * delta
+    if "grad1" in want:
+        out["grad1"] = ((delta * delta)[:, None] * dw + 2 * wd[:, None] * dth).reshape(ne, 4, 3)
+    if "grad2" in want:
+        out["grad2"] = (-2 * wd[:, None] * dtht).reshape(ne, 4, 3)
+    if "hess22" in want:
+        out["hess22"] = 2 * w[:, None, None] * dtht[:, :, None] * dtht[:, None, :] - 2 * wd[:, None, None] * d2tht
+    if "hess11" in want:
+        cross = dw[:, :, None] * dth[:, None, :]
+        out["hess11"] = ((delta**2)[:, None, None] * d2w + 2 * delta[:, None, None] * (cross + cross.transpose(0, 2, 1))
+                         + 2 * w[:, None, None] * dth[:, :, None] * dth[:, None, :]
+                         + 2 * wd[:, None, None] * d2th)
+    if "hess12" in want:
+        out["hess12"] = (-2 * delta[:, None, None] * dw[:, :, None] * dtht[:, None, :]
+                         - 2 * w[:, None, None] * dth[:, :, None] * dtht[:, None, :])
+    return out
+
+
+def bending_energy(V_ref, V_def, F, *, derivatives=None):
+    r"""The "Discrete Shells" hinge bending energy :math:`W^{DS}_{\mathrm{bend}}[S, \tilde S]`.
+
+    .. math::
+        W^{DS}_{\mathrm{bend}}[S, \tilde S] = \sum_{e\ \mathrm{interior}}
+        \bigl(\theta_e - \tilde\theta_e\bigr)^2\,\frac{|e|^2}{d_e},
+        \qquad d_e = \tfrac13\,(a_1 + a_2),
+
+    (Grinspun, Hirani, Desbrun, Schröder 2003, lecture 004 §4.4), with :math:`\theta_e` the
+    signed dihedral angle of :func:`ddg.dihedral_angles` (``signed=True``, atan2-based, so
+    stable through flat configurations) and :math:`|e|`, :math:`d_e` (a third of the areas
+    :math:`a_1, a_2` of the two faces of :math:`e`) measured on the *reference* shell.
+    Boundary edges contribute nothing. The lecture derives it from
+    :math:`\int_S\operatorname{tr}(S - \tilde S)\,da` for an isometric deformation by a
+    Taylor expansion of :math:`-2\cos(\theta_E/2)` and spatial averaging.
+
+    Parameters
+    ----------
+    V_ref, V_def : (n, 3) array_like
+    F : (m, 3) int array_like or Topology
+    derivatives : str or tuple of str, optional
+        Names from :data:`DERIVATIVES`; ``None`` returns the value.
+
+    Returns
+    -------
+    W : float, or dict
+        Dimensionless and scale-invariant: :math:`W[cS, c\tilde S] = W[S, \tilde S]`
+        (:math:`\theta` is scale-free and :math:`|e|^2/d_e` too). ``+inf`` if a deformed face
+        has zero area (its angle is undefined: an inadmissible deformation), never NaN.
+
+    Raises
+    ------
+    MeshError
+        Bad input, zero-area reference faces.
+    ValueError
+        Bad derivative names; derivatives requested at a deformation with zero-area faces.
+
+    Notes
+    -----
+    With :math:`w_e = |e|^2/d_e` and :math:`\delta_e = \theta_e - \tilde\theta_e`, per edge
+    (the angle derivatives of :func:`dihedral_angle_derivatives`):
+
+    .. math::
+        \partial_2 W = -2w\delta\,\nabla\tilde\theta,\quad
+        \partial_2^2 W = 2w\,\nabla\tilde\theta\nabla\tilde\theta^\top - 2w\delta\,\nabla^2\tilde\theta,\quad
+        \partial_1 W = \delta^2\nabla w + 2w\delta\,\nabla\theta,
+
+        \partial_1^2 W = \delta^2\nabla^2 w + 2\delta(\nabla w\nabla\theta^\top + \nabla\theta\nabla w^\top)
+        + 2w\,\nabla\theta\nabla\theta^\top + 2w\delta\,\nabla^2\theta,\quad
+        \partial_1\partial_2 W = -2\delta\,\nabla w\nabla\tilde\theta^\top - 2w\,\nabla\theta\nabla\tilde\theta^\top,
+
+    and :math:`\nabla w = 3(\nabla|e|^2/(a_1 + a_2) - |e|^2\nabla(a_1 + a_2)/(a_1 + a_2)^2)`
+    (its Hessian likewise), the area derivatives from :math:`a = \tfrac12\sqrt{\det G}` by the
+    chain rule of :func:`membrane_energy`.
+
+    Examples
+    --------
+    >>> import numpy as np, ddg
+    >>> V, F = ddg.grid(3, 3)
+    >>> W = V.copy(); W[:, 2] = 0.1 * W[:, 0] ** 2           # bend the square
+    >>> ddg.shells.bending_energy(V, V, F), ddg.shells.bending_energy(V, W, F) > 0
+    (0.0, True)
+    """
+    names = _check_derivatives(derivatives)
+    X, Y, topo = _shells(V_ref, V_def, F)
+    return _evaluate(X, Y, topo, names, None, 1.0)
+
+
+def shell_energy(V_ref, V_def, F, mu=1.0, lam=1.0, gamma=1e-3, *, derivatives=None):
+    r"""The discrete dissimilarity measure :math:`W = W_{\mathrm{mem}} + \gamma\,W_{\mathrm{bend}}^{DS}`.
+
+    Def. 4.7 of lecture 004: :func:`membrane_energy` plus :math:`\gamma` times
+    :func:`bending_energy`, with :math:`\gamma \approx \delta^2` for a shell of thickness
+    :math:`\delta`. :math:`\gamma` has units of length² (the membrane term scales like
+    length², the hinge term not at all), so it must be chosen relative to the size of the
+    mesh: the default ``1e-3`` is :math:`\delta \approx 0.03` for a shell of unit size
+    (GOAST's examples use bending weights of this order).
+
+    Parameters
+    ----------
+    V_ref, V_def : (n, 3) array_like
+    F : (m, 3) int array_like or Topology
+    mu, lam : float
+        Membrane moduli, :math:`\mu > 0`, :math:`\lambda \ge 0`.
+    gamma : float
+        Bending weight :math:`\gamma \ge 0` (length²).
+    derivatives : str or tuple of str, optional
+        Names from :data:`DERIVATIVES`; ``None`` returns the value.
+
+    Returns
+    -------
+    W : float, or dict
+        As :func:`membrane_energy`; ``+inf`` on a collapsed deformed face.
+
+    Examples
+    --------
+    >>> import numpy as np, ddg
+    >>> V, F = ddg.icosphere(1)
+    >>> out = ddg.shells.shell_energy(V, 1.2 * V, F, derivatives=("value", "grad2", "hess22"))
+    >>> out["grad2"].shape, out["hess22"].shape
+    ((42, 3), (126, 126))
+    """
+    mu, lam = _check_moduli(mu, lam)
+    gamma = _positive_scalar(gamma, "gamma", allow_zero=True)
+    names = _check_derivatives(derivatives)
+    X, Y, topo = _shells(V_ref, V_def, F)
+    return _evaluate(X, Y, topo, names, (mu, lam), gamma)
+
+
+# --------------------------------------------------------------------------------------
+# compiled kernels of the simulation path: value, grad2, hess22 (deformed shell only)
+# --------------------------------------------------------------------------------------
+# The NumPy functions above are the readable twins (``_membrane_parts``, ``_bending_parts``,
+# ``_hinge_derivatives``, ``_hinge_weight``); the tests compare the two. The kernels run
+# serially and accumulate into the gradient and the CSR data array directly.
+
+from ._kernels import _jit  # noqa: E402
+
+
+@_jit
+def _nb_membrane(X, Y, F, c1, c2, c3, c0, grad, data, slots, scale, want_grad, want_hess):
+    """Membrane value; adds ``scale *`` grad2 to ``grad`` and ``scale *`` hess22 to ``data``.
+
+    Returns ``(value, bad)``: ``bad >= 0`` is a face of zero reference (``-2 - f``) or
+    deformed (``f``) area, where nothing is accumulated any more."""
+    m = F.shape[0]
+    val = 0.0
+    JE = np.zeros((3, 6))
+    HE = np.empty((6, 6))
+    Hx = np.empty((9, 9))
+    Hp = np.empty((3, 3))
+    D = np.array([[-1.0, -1.0], [1.0, 0.0], [0.0, 1.0]])
+    e1 = np.empty(3)
+    e2 = np.empty(3)
+    for f in range(m):
+        i, j, k = F[f, 0], F[f, 1], F[f, 2]
+        a = b = c = at = bt = ct = 0.0
+        for d in range(3):
+            r1 = X[j, d] - X[i, d]
+            r2 = X[k, d] - X[i, d]
+            s1 = Y[j, d] - Y[i, d]
+            s2 = Y[k, d] - Y[i, d]
+            e1[d], e2[d] = s1, s2
+            a += r1 * r1
+            b += r1 * r2
+            c += r2 * r2
+            at += s1 * s1
+            bt += s1 * s2
+            ct += s2 * s2
+        rx1, ry1, rz1 = X[j, 0] - X[i, 0], X[j, 1] - X[i, 1], X[j, 2] - X[i, 2]
+        rx2, ry2, rz2 = X[k, 0] - X[i, 0], X[k, 1] - X[i, 1], X[k, 2] - X[i, 2]
+        nx, ny, nz = ry1 * rz2 - rz1 * ry2, rz1 * rx2 - rx1 * rz2, rx1 * ry2 - ry1 * rx2
+        g = nx * nx + ny * ny + nz * nz
+        nx = e1[1] * e2[2] - e1[2] * e2[1]
+        ny = e1[2] * e2[0] - e1[0] * e2[2]
+        nz = e1[0] * e2[1] - e1[1] * e2[0]
+        gt = nx * nx + ny * ny + nz * nz
+        if not g > 0:
+            return val, -2 - f
+        if not gt > 0:
+            return val, f
+        T = c * at - 2 * b * bt + a * ct
+        rg = np.sqrt(g)
+        logr = np.log(gt / g)
+        val += 0.5 * rg * (c1 * T / g + c2 * gt / g - c3 * logr - c0)
+        if not (want_grad or want_hess):
+            continue
+        phi_T = 0.5 * c1 / rg
+        phi_gt = 0.5 * c2 / rg - 0.5 * c3 * rg / gt
+        dgt0, dgt1, dgt2 = ct, -2 * bt, at
+        w0 = phi_gt * dgt0 + phi_T * c
+        w1 = phi_gt * dgt1 - phi_T * 2 * b
+        w2 = phi_gt * dgt2 + phi_T * a
+        if want_grad:
+            for d in range(3):
+                g1 = scale * (2 * w0 * e1[d] + w1 * e2[d])
+                g2 = scale * (w1 * e1[d] + 2 * w2 * e2[d])
+                grad[j, d] += g1
+                grad[k, d] += g2
+                grad[i, d] -= g1 + g2
+        if want_hess:
+            phi_gtgt = 0.5 * c3 * rg / (gt * gt)
+            dgt = (dgt0, dgt1, dgt2)
+            for q in range(3):
+                for r in range(3):
+                    Hp[q, r] = phi_gtgt * dgt[q] * dgt[r]
+            Hp[0, 2] += phi_gt
+            Hp[2, 0] += phi_gt
+            Hp[1, 1] -= 2 * phi_gt
+            for d in range(3):
+                JE[0, d] = 2 * e1[d]
+                JE[0, 3 + d] = 0.0
+                JE[1, d] = e2[d]
+                JE[1, 3 + d] = e1[d]
+                JE[2, d] = 0.0
+                JE[2, 3 + d] = 2 * e2[d]
+            for s in range(6):
+                for t in range(6):
+                    acc = 0.0
+                    for q in range(3):
+                        for r in range(3):
+                            acc += JE[q, s] * Hp[q, r] * JE[r, t]
+                    HE[s, t] = acc
+            for d in range(3):
+                HE[d, d] += 2 * w0
+                HE[d, 3 + d] += w1
+                HE[3 + d, d] += w1
+                HE[3 + d, 3 + d] += 2 * w2
+            for cr in range(3):
+                for cc in range(3):
+                    for d in range(3):
+                        for e in range(3):
+                            acc = 0.0
+                            for al in range(2):
+                                for be in range(2):
+                                    acc += D[cr, al] * D[cc, be] * HE[3 * al + d, 3 * be + e]
+                            Hx[3 * cr + d, 3 * cc + e] = acc
+            for r in range(9):
+                for s in range(9):
+                    data[slots[f, r, s]] += scale * Hx[r, s]
+    return val, -1
+
+
+@_jit
+def _nb_skew_into(M, col, u, sign):
+    # columns col..col+2 of M (3, 12) += sign * [u]_x
+    M[0, col + 1] += -sign * u[2]
+    M[0, col + 2] += sign * u[1]
+    M[1, col + 0] += sign * u[2]
+    M[1, col + 2] += -sign * u[0]
+    M[2, col + 0] += -sign * u[1]
+    M[2, col + 1] += sign * u[0]
+
+
+@_jit
+def _nb_cross(u, v, out):
+    out[0] = u[1] * v[2] - u[2] * v[1]
+    out[1] = u[2] * v[0] - u[0] * v[2]
+    out[2] = u[0] * v[1] - u[1] * v[0]
+
+
+@_jit
+def _nb_hinge_reference(X, flaps, theta, w):
+    """Signed dihedral angle and ``|e|^2 / d_e`` of every flap; returns a bad flap or -1."""
+    e = np.empty(3)
+    rk = np.empty(3)
+    rl = np.empty(3)
+    N0 = np.empty(3)
+    N1 = np.empty(3)
+    C = np.empty(3)
+    for h in range(flaps.shape[0]):
+        i, j, k, l = flaps[h, 0], flaps[h, 1], flaps[h, 2], flaps[h, 3]
+        for d in range(3):
+            e[d] = X[j, d] - X[i, d]
+            rk[d] = X[k, d] - X[i, d]
+            rl[d] = X[l, d] - X[j, d]
+        _nb_cross(e, rk, N0)
+        for d in range(3):
+            e[d] = -e[d]
+        _nb_cross(e, rl, N1)
+        for d in range(3):
+            e[d] = -e[d]
+        _nb_cross(N0, N1, C)
+        L2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2]
+        q0 = N0[0] * N0[0] + N0[1] * N0[1] + N0[2] * N0[2]
+        q1 = N1[0] * N1[0] + N1[1] * N1[1] + N1[2] * N1[2]
+        if not (q0 > 0 and q1 > 0):
+            return h
+        theta[h] = np.arctan2((C[0] * e[0] + C[1] * e[1] + C[2] * e[2]) / np.sqrt(L2),
+                              N0[0] * N1[0] + N0[1] * N1[1] + N0[2] * N1[2])
+        w[h] = 6.0 * L2 / (np.sqrt(q0) + np.sqrt(q1))
+    return -1
+
+
+@_jit
+def _nb_bending(Y, flaps, theta_ref, w, grad, data, slots, scale, want_grad, want_hess):
+    """Hinge value; adds ``scale *`` grad2 / hess22 as :func:`_nb_membrane`. Returns
+    ``(value, bad)`` with ``bad`` a flap next to a zero-area deformed face, or -1."""
+    e = np.empty(3)
+    rk = np.empty(3)
+    rl = np.empty(3)
+    N0 = np.empty(3)
+    N1 = np.empty(3)
+    C = np.empty(3)
+    tmp = np.empty(3)
+    gv = np.empty(12)
+    dle = np.empty(12)
+    dak = np.empty(12)
+    dal = np.empty(12)
+    dN0 = np.empty((3, 12))
+    dN1 = np.empty((3, 12))
+    Hk = np.empty((3, 12))
+    Hl = np.empty((3, 12))
+    H = np.empty((12, 12))
+    P = np.empty((3, 3))
+    val = 0.0
+    for h in range(flaps.shape[0]):
+        i, j, k, l = flaps[h, 0], flaps[h, 1], flaps[h, 2], flaps[h, 3]
+        for d in range(3):
+            e[d] = Y[j, d] - Y[i, d]
+            rk[d] = Y[k, d] - Y[i, d]
+            rl[d] = Y[l, d] - Y[j, d]
+            tmp[d] = -e[d]
+        _nb_cross(e, rk, N0)
+        _nb_cross(tmp, rl, N1)
+        _nb_cross(N0, N1, C)
+        L2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2]
+        le = np.sqrt(L2)
+        q0 = N0[0] * N0[0] + N0[1] * N0[1] + N0[2] * N0[2]
+        q1 = N1[0] * N1[0] + N1[1] * N1[1] + N1[2] * N1[2]
+        if not (q0 > 0 and q1 > 0):
+            return val, h
+        th = np.arctan2((C[0] * e[0] + C[1] * e[1] + C[2] * e[2]) / le,
+                        N0[0] * N1[0] + N0[1] * N1[1] + N0[2] * N1[2])
+        delta = theta_ref[h] - th
+        wh = w[h]
+        val += wh * delta * delta
+        if not (want_grad or want_hess):
+            continue
+        # rl := x_l - x_i from here on
+        for d in range(3):
+            rl[d] += e[d]
+        ak = (rk[0] * e[0] + rk[1] * e[1] + rk[2] * e[2]) / L2
+        al = (rl[0] * e[0] + rl[1] * e[1] + rl[2] * e[2]) / L2
+        for d in range(3):
+            gk = -le / q0 * N0[d]
+            gl = -le / q1 * N1[d]
+            gv[6 + d] = gk
+            gv[9 + d] = gl
+            gv[d] = -(1 - ak) * gk - (1 - al) * gl
+            gv[3 + d] = -ak * gk - al * gl
+        if want_grad:
+            fac = -2.0 * scale * wh * delta
+            for d in range(3):
+                grad[i, d] += fac * gv[d]
+                grad[j, d] += fac * gv[3 + d]
+                grad[k, d] += fac * gv[6 + d]
+                grad[l, d] += fac * gv[9 + d]
+        if not want_hess:
+            continue
+        for c in range(12):
+            dle[c] = 0.0
+            dak[c] = 0.0
+            dal[c] = 0.0
+            for d in range(3):
+                dN0[d, c] = 0.0
+                dN1[d, c] = 0.0
+        ek = (rk[0] * e[0] + rk[1] * e[1] + rk[2] * e[2]) / L2
+        el = (rl[0] * e[0] + rl[1] * e[1] + rl[2] * e[2]) / L2
+        for d in range(3):
+            dle[d] = -e[d] / le
+            dle[3 + d] = e[d] / le
+            prk = (rk[d] - 2 * ek * e[d]) / L2
+            prl = (rl[d] - 2 * el * e[d]) / L2
+            dak[d] = -e[d] / L2 - prk
+            dak[3 + d] = prk
+            dak[6 + d] = e[d] / L2
+            dal[d] = -e[d] / L2 - prl
+            dal[3 + d] = prl
+            dal[9 + d] = e[d] / L2
+        # dN0: slot i [x_k - x_j], slot j -[x_k - x_i], slot k [e]
+        for d in range(3):
+            tmp[d] = rk[d] - e[d]
+        _nb_skew_into(dN0, 0, tmp, 1.0)
+        _nb_skew_into(dN0, 3, rk, -1.0)
+        _nb_skew_into(dN0, 6, e, 1.0)
+        # dN1: slot i -[x_l - x_j], slot j [x_l - x_i], slot l -[e]
+        for d in range(3):
+            tmp[d] = rl[d] - e[d]
+        _nb_skew_into(dN1, 0, tmp, -1.0)
+        _nb_skew_into(dN1, 3, rl, 1.0)
+        _nb_skew_into(dN1, 9, e, -1.0)
+        for side in range(2):
+            N = N0 if side == 0 else N1
+            q = q0 if side == 0 else q1
+            dN = dN0 if side == 0 else dN1
+            Hs = Hk if side == 0 else Hl
+            for a_ in range(3):
+                for b_ in range(3):
+                    P[a_, b_] = le / q * ((1.0 if a_ == b_ else 0.0) - 2 * N[a_] * N[b_] / q)
+            for a_ in range(3):
+                for c in range(12):
+                    acc = N[a_] * dle[c] / q
+                    for b_ in range(3):
+                        acc += P[a_, b_] * dN[b_, c]
+                    Hs[a_, c] = -acc
+        for a_ in range(3):
+            gk = gv[6 + a_]
+            gl = gv[9 + a_]
+            for c in range(12):
+                ok = gk * dak[c]
+                ol = gl * dal[c]
+                H[a_, c] = ok - (1 - ak) * Hk[a_, c] + ol - (1 - al) * Hl[a_, c]
+                H[3 + a_, c] = -ok - ak * Hk[a_, c] - ol - al * Hl[a_, c]
+                H[6 + a_, c] = Hk[a_, c]
+                H[9 + a_, c] = Hl[a_, c]
+        f2 = 2.0 * scale * wh
+        for r in range(12):
+            for c in range(r, 12):
+                v = f2 * (gv[r] * gv[c] - delta * 0.5 * (H[r, c] + H[c, r]))
+                data[slots[h, r, c]] += v
+                if c != r:
+                    data[slots[h, c, r]] += v
+    return val, -1
+
+
+_FAST = frozenset(("value", "grad2", "hess22"))
+
+
+def _fast(X, Y, topo, names, moduli, gamma):
+    """The compiled path for ``names`` within ``value, grad2, hess22``; ``None`` where a
+    zero-area face needs the NumPy path (which raises or returns +inf)."""
+    n = topo.n_vertices
+    want_grad = "grad2" in names
+    want_hess = "hess22" in names
+    grad = np.zeros((n, 3) if want_grad else (0, 3))
+    if want_hess:
+        pat = _pattern(topo)
+        data = np.zeros(pat.nnz)
+    value = 0.0
+    if moduli is not None:
+        mu, lam = moduli
+        fs = pat.face_slots if want_hess else np.zeros((0, 9, 9), np.int32)
+        v, bad = _nb_membrane(X, Y, topo.F, 0.5 * mu, 0.25 * lam, 0.5 * mu + 0.25 * lam, mu + 0.25 * lam,
+                              grad, data if want_hess else np.zeros(0), fs, 1.0, want_grad, want_hess)
+        if bad != -1:
+            return None
+        value += v
+    if gamma is not None:
+        flaps = topo.edge_flaps[topo.interior_edges]
+        theta = np.empty(flaps.shape[0])
+        w = np.empty(flaps.shape[0])
+        if _nb_hinge_reference(X, flaps, theta, w) != -1:
+            return None
+        hs = pat.hinge_slots if want_hess else np.zeros((0, 12, 12), np.int32)
+        v, bad = _nb_bending(Y, flaps, theta, w, grad, data if want_hess else np.zeros(0), hs,
+                             gamma, want_grad, want_hess)
+        if bad != -1:
+            return None
+        value += gamma * v
+    out = {}
+    if "value" in names:
+        out["value"] = float(value)
+    if want_grad:
+        out["grad2"] = grad
+    if want_hess:
+        out["hess22"] = pat.matrix(data)
+    return out
+
+
+def _evaluate(X, Y, topo, names, moduli, gamma):
+    """Shared driver of the three energies (``moduli=None``: no membrane, ``gamma=None``: no
+    bending). Uses the compiled kernels for the simulation path, the NumPy twins otherwise."""
+    single = names is None
+    names = names or ("value",)
+    if _FAST.issuperset(names):
+        out = _fast(X, Y, topo, names, moduli, gamma)
+        if out is not None:
+            return out["value"] if single else out
+    want = set(names)
+    parts = []
+    if moduli is not None:
+        mem = _membrane_parts(X, Y, topo, *moduli, want)
+        if mem.get("value") == np.inf:
+            return np.inf if single else {"value": np.inf}
+        parts.append((1.0, "face", mem))
+    if gamma is not None:
+        bend = _bending_parts(X, Y, topo, want)
+        if bend.get("value") == np.inf:
+            return np.inf if single else {"value": np.inf}
+        parts.append((gamma, "hinge", bend))
+    out = _finish(parts, topo, names)
+    return out["value"] if single else out

@@ -1,0 +1,357 @@
+"""Discrete shells: membrane and hinge bending energies and their derivatives.
+
+Every gradient and Hessian block is checked by a Taylor test whose fitted slope is asserted
+(remainder ~ eps^2 for a gradient, ~ eps^3 with the Hessian term), at random, rest, flat and
+curved configurations; then the identities (zero at rest, symmetry, PSD at rest, rigid
+invariance, zero force and torque, scaling), a collapsed face, the asymmetry of W, the
+compiled path against its NumPy twin, hand-worked values and the GOAST square.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import ddg
+from ddg import shells
+from conftest import random_rotation, shared_mesh_path
+
+ALL = shells.DERIVATIVES
+ENERGIES = {
+    "membrane": lambda X, Y, F, **kw: shells.membrane_energy(X, Y, F, 1.3, 0.7, **kw),
+    "bending": lambda X, Y, F, **kw: shells.bending_energy(X, Y, F, **kw),
+    "shell": lambda X, Y, F, **kw: shells.shell_energy(X, Y, F, 1.0, 2.0, gamma=0.05, **kw),
+}
+
+
+def _configs():
+    rng = np.random.default_rng(20261217)
+    Vs, Fs = ddg.icosphere(1)
+    Xs = Vs + 0.04 * rng.normal(size=Vs.shape)
+    Vg, Fg = ddg.grid(5, 5, "jittered", seed=1)
+    bent = Vg.copy()
+    bent[:, 2] = 0.3 * np.sin(2 * Vg[:, 0]) + 0.2 * Vg[:, 1] ** 2
+    return {
+        "random": (Xs, 1.1 * Xs + 0.05 * rng.normal(size=Vs.shape), Fs),
+        "curved_rest": (Xs, Xs.copy(), Fs),
+        "flat_rest": (Vg, Vg.copy(), Fg),
+        "flat_to_bent": (Vg, bent, Fg),
+        "bent_to_flat": (bent, Vg + 0.02 * rng.normal(size=Vg.shape) * [1, 1, 0], Fg),
+    }
+
+
+CONFIGS = _configs()
+
+
+def _slope(eps, r):
+    return np.polyfit(np.log(eps), np.log(r), 1)[0]
+
+
+def _direction(X, seed):
+    return np.random.default_rng(seed).normal(size=X.shape)
+
+
+EPS = 2.5e-4 * 0.5 ** np.arange(5)
+
+
+@pytest.mark.parametrize("config", CONFIGS)
+@pytest.mark.parametrize("energy", ENERGIES)
+@pytest.mark.parametrize("arg", [1, 2])
+def test_taylor_gradient_and_hessian(energy, config, arg):
+    X, Y, F = CONFIGS[config]
+    E = ENERGIES[energy]
+    topo = ddg.Topology(F)
+    out = E(X, Y, topo, derivatives=ALL)
+    v = _direction(X, 7 + arg)
+    g = out[f"grad{arg}"]
+    H = out[f"hess{arg}{arg}"]
+    dW = float(np.sum(g * v))
+    vHv = float(v.reshape(-1) @ (H @ v.reshape(-1)))
+    r1, r2 = [], []
+    for eps in EPS:
+        args = [X, Y]
+        args[arg - 1] = args[arg - 1] + eps * v
+        d = E(*args, topo) - out["value"]
+        r1.append(abs(d - eps * dW))
+        r2.append(abs(d - eps * dW - 0.5 * eps**2 * vHv))
+    assert _slope(EPS, r1) >= 1.9, r1
+    assert _slope(EPS, r2) >= 2.9, r2
+
+
+@pytest.mark.parametrize("config", CONFIGS)
+@pytest.mark.parametrize("energy", ENERGIES)
+def test_taylor_mixed_block(energy, config):
+    """d/deps grad2(X + eps v, Y) = hess12^T v: the remainder of grad2 drops like eps^2."""
+    X, Y, F = CONFIGS[config]
+    E = ENERGIES[energy]
+    topo = ddg.Topology(F)
+    out = E(X, Y, topo, derivatives=("grad2", "hess12"))
+    v = _direction(X, 11)
+    lin = (out["hess12"].T @ v.reshape(-1)).reshape(-1, 3)
+    r = [np.abs(E(X + eps * v, Y, topo, derivatives="grad2")["grad2"] - out["grad2"] - eps * lin).max()
+         for eps in EPS]
+    assert _slope(EPS, r) >= 1.9, r
+    # and the transpose convention: rows are reference dofs
+    w = _direction(X, 12)
+    lin2 = out["hess12"] @ w.reshape(-1)
+    g1 = E(X, Y, topo, derivatives="grad1")["grad1"].reshape(-1)
+    r = [np.abs(E(X, Y + eps * w, topo, derivatives="grad1")["grad1"].reshape(-1) - g1 - eps * lin2).max()
+         for eps in EPS]
+    assert _slope(EPS, r) >= 1.9, r
+
+
+def test_dihedral_angle_derivatives_taylor_and_values():
+    X, _, F = CONFIGS["random"]
+    topo = ddg.Topology(F)
+    th, g, H = shells.dihedral_angle_derivatives(X, topo)
+    assert np.allclose(th, ddg.dihedral_angles(X, topo, signed=True)[topo.interior_edges], atol=1e-14)
+    fl = topo.edge_flaps[topo.interior_edges]
+    v = _direction(X, 3)
+    lin = np.einsum("esd,esd->e", g, v[fl])
+    vv = v[fl].reshape(-1, 12)
+    quad = np.einsum("ea,eab,eb->e", vv, H, vv)
+    r1, r2 = [], []
+    for eps in EPS:
+        d = shells.dihedral_angle_derivatives(X + eps * v, topo, hessian=False)[0] - th
+        r1.append(np.abs(d - eps * lin).max())
+        r2.append(np.abs(d - eps * lin - 0.5 * eps**2 * quad).max())
+    assert _slope(EPS, r1) >= 1.9
+    assert _slope(EPS, r2) >= 2.9
+    assert np.abs(H - H.transpose(0, 2, 1)).max() < 1e-10 * np.abs(H).max()
+    # moving a wing tip along its face normal flattens a ridge
+    V, Ft = ddg.tetrahedron()
+    th, g, _ = shells.dihedral_angle_derivatives(V, Ft, hessian=False)
+    assert (th > 0).all()
+    assert np.allclose(g.sum(axis=1), 0, atol=1e-13)
+    torque = np.cross(V[ddg.Topology(Ft).edge_flaps], g).sum(axis=1)
+    assert np.allclose(torque, 0, atol=1e-13)
+
+
+@pytest.mark.parametrize("energy", ENERGIES)
+def test_compiled_path_matches_numpy_twin(energy):
+    X, Y, F = CONFIGS["random"]
+    E = ENERGIES[energy]
+    topo = ddg.Topology(F)
+    fast = E(X, Y, topo, derivatives=("value", "grad2", "hess22"))
+    slow = E(X, Y, topo, derivatives=ALL)  # grad1 forces the NumPy twins
+    assert np.isclose(fast["value"], slow["value"], rtol=1e-13)
+    assert np.allclose(fast["grad2"], slow["grad2"], rtol=1e-12, atol=1e-12)
+    assert abs(fast["hess22"] - slow["hess22"]).max() < 1e-11 * abs(slow["hess22"]).max()
+    assert E(X, Y, topo) == pytest.approx(slow["value"], rel=1e-13)
+    # the reference angles and weights of the kernel against their NumPy twins
+    fl = topo.edge_flaps[topo.interior_edges]
+    th, w = np.empty(len(fl)), np.empty(len(fl))
+    assert shells._nb_hinge_reference(X, fl, th, w) == -1
+    assert np.allclose(th, ddg.dihedral_angles(X, topo, signed=True)[topo.interior_edges], atol=1e-14)
+    assert np.allclose(w, shells._hinge_weight(X, fl, 0)[0], rtol=1e-13)
+
+
+@pytest.mark.parametrize("config", CONFIGS)
+@pytest.mark.parametrize("energy", ENERGIES)
+def test_hessians_symmetric(energy, config):
+    X, Y, F = CONFIGS[config]
+    out = ENERGIES[energy](X, Y, F, derivatives=("hess11", "hess22"))
+    for key in ("hess11", "hess22"):
+        H = out[key]
+        assert abs(H - H.T).max() <= 1e-11 * max(abs(H).max(), 1.0), key
+
+
+@pytest.mark.parametrize("config", ["curved_rest", "flat_rest"])
+@pytest.mark.parametrize("energy", ENERGIES)
+def test_rest_state(energy, config):
+    X, _, F = CONFIGS[config]
+    out = ENERGIES[energy](X, X, F, derivatives=ALL)
+    assert abs(out["value"]) < 1e-12
+    assert np.abs(out["grad2"]).max() < 1e-12
+    assert np.abs(out["grad1"]).max() < 1e-12
+    lam = np.linalg.eigvalsh(out["hess22"].toarray())
+    assert lam.min() >= -1e-10 * lam.max()
+    assert lam.max() > 0
+
+
+@pytest.mark.parametrize("energy", ENERGIES)
+def test_rigid_invariance_force_and_torque(energy):
+    X, Y, F = CONFIGS["random"]
+    E = ENERGIES[energy]
+    rng = np.random.default_rng(5)
+    R1, R2 = random_rotation(rng), random_rotation(rng)
+    t1, t2 = rng.normal(size=3), rng.normal(size=3)
+    W = E(X, Y, F)
+    assert E(X, Y @ R2.T + t2, F) == pytest.approx(W, rel=1e-12)
+    assert E(X @ R1.T + t1, Y @ R2.T + t2, F) == pytest.approx(W, rel=1e-12)
+    out = E(X, Y, F, derivatives=("grad1", "grad2"))
+    for key, P in (("grad1", X), ("grad2", Y)):
+        g = out[key]
+        scale = np.abs(g).max()
+        assert np.abs(g.sum(axis=0)).max() < 1e-12 * scale * len(g), key
+        assert np.abs(np.cross(P, g).sum(axis=0)).max() < 1e-12 * scale * len(g), key
+
+
+def test_scaling():
+    """Membrane ~ L^2 (area times a scale-free density); hinge energy scale-invariant
+    (theta is scale-free and |e|^2 / d_e too)."""
+    X, Y, F = CONFIGS["flat_to_bent"]
+    c = 3.7
+    assert shells.membrane_energy(c * X, c * Y, F) == pytest.approx(c**2 * shells.membrane_energy(X, Y, F), rel=1e-12)
+    assert shells.bending_energy(c * X, c * Y, F) == pytest.approx(shells.bending_energy(X, Y, F), rel=1e-12)
+    g = shells.bending_energy(X, Y, F, derivatives="grad2")["grad2"]
+    gc = shells.bending_energy(c * X, c * Y, F, derivatives="grad2")["grad2"]
+    assert np.allclose(gc, g / c, rtol=1e-11, atol=1e-13)
+
+
+def test_collapsed_face_is_inf_and_derivatives_refused():
+    X, Y, F = CONFIGS["flat_to_bent"]
+    Y = Y.copy()
+    Y[F[0, 2]] = Y[F[0, 0]]  # face 0 (and its neighbour across that edge) collapse
+    for E in ENERGIES.values():
+        assert E(X, Y, F) == np.inf
+        assert E(X, Y, F, derivatives="value") == {"value": np.inf}
+        with pytest.raises(ValueError, match="zero.area"):
+            E(X, Y, F, derivatives=("value", "grad2"))
+    with np.errstate(all="raise"):
+        assert shells.membrane_density(np.zeros((2, 2))) == np.inf
+
+
+def test_not_symmetric_in_its_arguments():
+    X, Y, F = CONFIGS["random"]
+    for E in ENERGIES.values():
+        a, b = E(X, Y, F), E(Y, X, F)
+        assert abs(a - b) > 1e-3 * abs(a)
+
+
+def test_membrane_density_zero_and_critical_at_identity():
+    """The corrected density: W(1) = 0 and dW(1) = 0 for every mu, lam (the lecture's
+    printed "ln A" / "1/4" version is not stationary at 1 unless lam = 1)."""
+    h = 1e-6
+    for mu, lam in [(1.0, 1.0), (2.0, 0.0), (0.5, 3.0)]:
+        assert shells.membrane_density(np.eye(2), mu, lam) == 0.0
+        for a in range(2):
+            for b in range(2):
+                D = np.zeros((2, 2))
+                D[a, b] = h
+                d = (shells.membrane_density(np.eye(2) + D, mu, lam)
+                     - shells.membrane_density(np.eye(2) - D, mu, lam)) / (2 * h)
+                assert abs(d) < 1e-8
+    # isotropic stretch A = s I: W = mu s + lam s^2 / 4 - (mu/2 + lam/4) log s^2 - mu - lam/4
+    s = 1.21
+    W = 1.0 * s + 0.25 * s**2 - 0.75 * np.log(s**2) - 1.25
+    assert shells.membrane_density(s * np.eye(2)) == pytest.approx(W, rel=1e-14)
+    V, F = ddg.grid(3, 3)
+    assert shells.membrane_energy(V, 1.1 * V, F) == pytest.approx(W * 1.0, rel=1e-13)  # area 1
+
+
+def test_membrane_frame_independent_and_matches_face_metric():
+    X, Y, F = CONFIGS["random"]
+    G = ddg.face_metric(X, F)
+    Gt = ddg.face_metric(Y, F)
+    A = np.linalg.solve(G, Gt)
+    expected = np.sum(ddg.face_areas(X, F) * shells.membrane_density(A, 1.3, 0.7))
+    assert shells.membrane_energy(X, Y, F, 1.3, 0.7) == pytest.approx(expected, rel=1e-12)
+    # rotating the corners of every face changes the frame, not the energy
+    Fr = np.roll(F, 1, axis=1)
+    assert shells.membrane_energy(X, Y, Fr, 1.3, 0.7) == pytest.approx(expected, rel=1e-12)
+
+
+def test_hinge_by_hand_and_boundary_edges_contribute_nothing():
+    """Unit square split along its diagonal, folded by phi: |e|^2 = 2, d_e = 1/3, W = 6 phi^2."""
+    X = np.array([[0.0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]])
+    F = np.array([[0, 1, 2], [0, 2, 3]])
+    phi = 0.3
+    # rotate vertex 3 about the diagonal (0 -> 2) by phi
+    u = np.array([1.0, 1, 0]) / np.sqrt(2)
+    p = X[3] - np.dot(X[3], u) * u
+    Y = X.copy()
+    Y[3] = np.dot(X[3], u) * u + np.cos(phi) * p + np.sin(phi) * np.cross(u, p)
+    theta = ddg.dihedral_angles(Y, F, signed=True)
+    assert np.isclose(np.abs(theta).max(), phi)
+    assert shells.bending_energy(X, Y, F) == pytest.approx(6 * phi**2, rel=1e-13)
+    assert shells.bending_energy(X, X, F) == 0.0
+    # a single triangle has only boundary edges
+    assert shells.bending_energy(X[:3], X[:3] * [1, 2, 1], F[:1]) == 0.0
+
+
+def test_hessian_pattern_cached_per_topology():
+    X, Y, F = CONFIGS["random"]
+    topo = ddg.Topology(F)
+    H1 = shells.shell_energy(X, Y, topo, derivatives="hess22")["hess22"]
+    pat = topo._cache["shell_pattern"]
+    H2 = shells.membrane_energy(X, 1.2 * Y, topo, derivatives="hess11")["hess11"]
+    H3 = shells.bending_energy(X, Y, topo, derivatives="hess12")["hess12"]
+    assert topo._cache["shell_pattern"] is pat
+    for H in (H1, H2, H3):
+        assert H.shape == (3 * len(X), 3 * len(X))
+        assert np.shares_memory(H.indices, pat.indices) and np.shares_memory(H.indptr, pat.indptr)
+        assert H.has_sorted_indices
+    # the pattern holds exactly the face pairs, the flap pairs (k, l) and the diagonal
+    n = len(X)
+    fl = topo.edge_flaps[topo.interior_edges]
+    blocks = {(a, a) for a in range(n)}
+    for e in topo.edges:
+        blocks |= {(e[0], e[1]), (e[1], e[0])}
+    for f in fl:
+        blocks |= {(f[2], f[3]), (f[3], f[2])}
+    assert pat.nnz == 9 * len(blocks)
+    B = H1.copy()
+    B.data[:] = 1
+    assert np.array_equal(np.asarray(B.sum(axis=1)).ravel(),
+                          3 * np.bincount([a for a, _ in blocks], minlength=n).repeat(3))
+    # a face array gives the same matrix as the Topology
+    H4 = shells.shell_energy(X, Y, F, derivatives="hess22")["hess22"]
+    assert abs(H4 - H1).max() == 0
+
+
+def test_square4_energies():
+    """GOAST's square of four triangles, flat -> bent (centre lifted to z = 1), mu = lam = 1,
+    file order kept. All coordinates (0, +-0.5, 1) are exact in float32, so the float32
+    values of the PLY files and their decimal text give the same numbers; these are the
+    float64 values load_mesh returns."""
+    X, F = ddg.load_mesh(shared_mesh_path("../shells/square4.ply"))
+    Y, F2 = ddg.load_mesh(shared_mesh_path("../shells/square4_bent.ply"))
+    assert np.array_equal(F, F2) and X.shape == (5, 3)
+    assert shells.membrane_energy(X, Y, F, 1.0, 1.0) == pytest.approx(1.792921566, rel=1e-9)
+    assert shells.bending_energy(X, Y, F) == pytest.approx(22.50433857, rel=1e-9)
+    assert shells.shell_energy(X, Y, F, 1.0, 1.0, gamma=1e-3) == pytest.approx(1.815425904, rel=1e-9)
+    # by hand: A = G^-1 G~ = [[3, 2], [2, 3]] on every face (tr 6, det 5), total area 1
+    assert shells.membrane_energy(X, Y, F) == pytest.approx(3 + 1.25 - 0.75 * np.log(5) - 1.25, rel=1e-14)
+    # four interior edges with |e|^2 = 1/2, d_e = 1/6 (w = 3) and normals (0, 1, 1/2),
+    # (-1, 0, 1/2) on their two faces: theta~ = arccos(0.2); the four boundary edges add nothing
+    assert shells.bending_energy(X, Y, F) == pytest.approx(4 * 3 * np.arccos(0.2) ** 2, rel=1e-13)
+
+
+def test_bad_input():
+    X, Y, F = CONFIGS["random"]
+    with pytest.raises(ddg.MeshError):
+        shells.membrane_energy(X, Y[:-1], F)
+    Ynan = Y.copy()
+    Ynan[0, 0] = np.nan
+    with pytest.raises(ddg.MeshError):
+        shells.bending_energy(X, Ynan, F)
+    with pytest.raises(ddg.MeshError):
+        shells.shell_energy(X, Y, F[:, :2])
+    for kw in ({"mu": 0.0}, {"mu": np.nan}, {"lam": -1.0}, {"mu": "a"}):
+        with pytest.raises(ValueError):
+            shells.membrane_energy(X, Y, F, **kw)
+    with pytest.raises(ValueError):
+        shells.shell_energy(X, Y, F, gamma=-1.0)
+    for d in ("hess", ("value", "grad3"), ()):
+        with pytest.raises(ValueError):
+            shells.membrane_energy(X, Y, F, derivatives=d)
+    Xbad = X.copy()
+    Xbad[F[0, 1]] = Xbad[F[0, 0]]  # zero-area reference faces
+    for E in ENERGIES.values():
+        with pytest.raises(ddg.MeshError, match="zero-area"):
+            E(Xbad, Y, F)
+    with pytest.raises(ValueError):
+        shells.membrane_density(np.eye(3))
+
+
+def test_no_nan_escapes_near_degenerate_deformations():
+    X, Y, F = CONFIGS["flat_to_bent"]
+    Y = Y.copy()
+    Y[F[0, 2]] = Y[F[0, 0]] + 1e-9 * (Y[F[0, 1]] - Y[F[0, 0]] + [0, 0, 1])
+    out = shells.shell_energy(X, Y, F, derivatives=ALL)
+    assert np.isfinite(out["value"]) and out["value"] > 0
+    for key in ("grad1", "grad2"):
+        assert np.isfinite(out[key]).all()
+    for key in ("hess11", "hess22", "hess12"):
+        assert np.isfinite(out[key].data).all()
