@@ -5,26 +5,23 @@ is a second vertex array ``V_def`` with the *same* ``F`` (dense correspondence, 
 Every energy here is a function :math:`W[S, \tilde S]` of the reference shell ``V_ref`` (first
 argument) and the deformed shell ``V_def`` (second argument):
 
-=========================  ==========================================================
-:func:`membrane_energy`    :math:`\sum_f a_f\,W_{\mathrm{mem}}(G_f^{-1}\tilde G_f)`, the
-                           hyperelastic membrane energy (Discrete membrane model)
-:func:`bending_energy`     :math:`\sum_e (\theta_e - \tilde\theta_e)^2\,|e|^2/d_e`, the
-                           "Discrete Shells" hinge energy (Grinspun et al. 2003)
-:func:`shell_energy`       :math:`W_{\mathrm{mem}} + \gamma\,W_{\mathrm{bend}}`, the discrete
-                           dissimilarity measure (Def. 4.7)
-:func:`membrane_density`   :math:`W_{\mathrm{mem}}(A)` of a distortion tensor (the
-                           lecture's formula with its typos corrected)
-:func:`dihedral_angle_derivatives`  signed dihedral angle of every interior edge with its
-                           exact gradient and Hessian w.r.t. the four flap vertices
-=========================  ==========================================================
-
-The shape-operator bending energy of the lecture, :math:`\sum_f a_f[\alpha\operatorname{tr}
-((S_f - \tilde S_f)^2) + \beta(\operatorname{tr}(S_f - \tilde S_f))^2]`, is not implemented
-here (the hinge energy is its simplified model for isometric deformations).
+* :func:`membrane_energy` — :math:`\sum_f a_f\,W_{\mathrm{mem}}(G_f^{-1}\tilde G_f)`, the
+  hyperelastic membrane energy (discrete membrane model), with its density
+  :func:`membrane_density` (the lecture's formula with its typos corrected);
+* :func:`bending_energy` — :math:`\sum_e (\theta_e - \tilde\theta_e)^2\,|e|^2/d_e`, the
+  "Discrete Shells" hinge energy (Grinspun et al. 2003);
+* :func:`shell_energy` — :math:`W_{\mathrm{mem}} + \gamma\,W_{\mathrm{bend}}`, the discrete
+  dissimilarity measure (Def. 4.7);
+* :func:`dihedral_angle_derivatives` — the signed dihedral angle of every interior edge with
+  its exact gradient and Hessian w.r.t. the four flap vertices;
+* :func:`shape_operator_bending_energy` — :math:`\sum_f a_f[\alpha\operatorname{tr}((S_f -
+  \tilde S_f)^2) + \beta(\operatorname{tr}(S_f - \tilde S_f))^2]`, the lecture's bending
+  model, of which the hinge energy is the simplified version for isometric deformations
+  (value and ``grad2`` only).
 
 Derivatives
 -----------
-All three energies take ``derivatives=`` a name or a tuple of names from
+The membrane, hinge and shell energies take ``derivatives=`` a name or a tuple of names from
 
 * ``"value"``  — :math:`W` (float),
 * ``"grad1"``  — :math:`\partial_1 W`, w.r.t. ``V_ref``, ``(n, 3)`` like ``V``,
@@ -73,6 +70,7 @@ __all__ = [
     "dihedral_angle_derivatives",
     "membrane_density",
     "membrane_energy",
+    "shape_operator_bending_energy",
     "shell_energy",
 ]
 
@@ -1274,3 +1272,155 @@ def _evaluate(X, Y, topo, names, moduli, gamma):
         parts.append((gamma, "hinge", bend))
     out = _finish(parts, topo, names)
     return out["value"] if single else out
+
+
+# --------------------------------------------------------------------------------------
+# shape-operator bending energy (value and gradient w.r.t. the deformed shell)
+# --------------------------------------------------------------------------------------
+
+def _shape_operator_quantities(X, topo, grad):
+    """Per face ``S = G^-1 H`` in the frame ``(x_1 - x_0, x_2 - x_0)`` and, with ``grad``, the
+    pieces of its derivative (see :func:`shape_operator_bending_energy`)."""
+    F = topo.F
+    x0, x1, x2 = X[F[:, 0]], X[F[:, 1]], X[F[:, 2]]
+    B1, B2 = x1 - x0, x2 - x0
+    G = np.empty((len(F), 2, 2))
+    G[:, 0, 0] = np.einsum("fi,fi->f", B1, B1)
+    G[:, 0, 1] = G[:, 1, 0] = np.einsum("fi,fi->f", B1, B2)
+    G[:, 1, 1] = np.einsum("fi,fi->f", B2, B2)
+    A, dA, _ = _area_derivatives(x0, x1, x2, 1 if grad else 0)
+    E = np.stack([x2 - x1, x0 - x2, x1 - x0], axis=1)     # E_i opposite corner i
+    ell = np.sqrt(np.einsum("fci,fci->fc", E, E))
+    inner = topo.interior_edges
+    flaps = topo.edge_flaps[inner]
+    where = np.full(topo.n_edges, -1)
+    where[inner] = np.arange(inner.size)
+    fe = where[topo.face_edges]                            # interior index of E_i, -1 on boundary
+    theta = dihedral_angles(X, topo, signed=True)[inner]
+    dtheta = _hinge_derivatives(X, flaps, False)[1] if grad else None
+    phi = np.where(fe >= 0, theta[np.maximum(fe, 0)] if theta.size else 0.0, 0.0)
+    c = 2 * A[:, None] * np.sin(0.5 * phi) / ell           # <N_i, E_{i-1}> = 2 a sin(phi_i / 2) / |E_i|
+    H = np.empty_like(G)
+    H[:, 0, 0] = 2 * (c[:, 0] + c[:, 1])
+    H[:, 0, 1] = H[:, 1, 0] = 2 * c[:, 0]
+    H[:, 1, 1] = 2 * (c[:, 0] + c[:, 2])
+    Ginv = np.linalg.inv(G)
+    S = Ginv @ H
+    return dict(S=S, A=A, dA=dA, G=G, Ginv=Ginv, B1=B1, B2=B2, E=E, ell=ell, phi=phi, c=c, fe=fe,
+                flaps=flaps, dtheta=dtheta)
+
+
+def shape_operator_bending_energy(V_ref, V_def, F, alpha=0.0, beta=1.0, *, derivatives=None):
+    r"""The shape-operator bending energy of lecture 004 §4.4, value and :math:`\partial_2 W`.
+
+    .. math::
+        W_{\mathrm{bend}}[S, \tilde S] = \sum_f a_f\Bigl[\alpha\operatorname{tr}\bigl((S_f -
+        \tilde S_f)^2\bigr) + \beta\bigl(\operatorname{tr}(S_f - \tilde S_f)\bigr)^2\Bigr],
+
+    (the lecture prints "ln" for tr), with :math:`a_f` the reference area and
+    :math:`S_f = G_f^{-1}H_f` the triangle shape operator of
+    :func:`ddg.triangle_shape_operators` (``frame="parametric"``; lecture 004 §3.4), both
+    shells' operators in the frame :math:`(x_1 - x_0, x_2 - x_0)` of the same face, so that
+    :math:`S_f - \tilde S_f` compares the Weingarten maps through the deformation (trace and
+    :math:`\operatorname{tr}(D^2)` do not depend on that frame). Usually
+    :math:`\alpha\in\{0, 1\}`, :math:`\beta = 1 - \alpha`.
+
+    Only ``"value"`` and ``"grad2"`` are implemented; :math:`\partial_1 W` and the Hessian
+    blocks are left open (use :func:`bending_energy` for a bending term with all of them).
+
+    Parameters
+    ----------
+    V_ref, V_def : (n, 3) array_like
+    F : (m, 3) int array_like or Topology
+    alpha, beta : float
+        Non-negative weights.
+    derivatives : str or tuple of str, optional
+        ``"value"`` and/or ``"grad2"``; ``None`` returns the value.
+
+    Returns
+    -------
+    W : float, or dict
+        Dimensionless (scale-invariant: :math:`S` scales like 1/length, :math:`a_f` like
+        length²); gradient ``(n, 3)``, units 1/length.
+
+    Raises
+    ------
+    MeshError
+        Bad input, zero-area faces on either shell (the shape operator is undefined there).
+    ValueError
+        Bad weights or derivative names (including the ones left open).
+
+    Notes
+    -----
+    With :math:`E_i` the edge opposite corner :math:`i`, :math:`\varphi_i` its signed
+    dihedral angle (0 on the boundary) and :math:`c_i = \langle N_i, E_{i-1}\rangle = 2a_f
+    \sin(\varphi_i/2)/|E_i|`, :math:`H_f = 2\sum_i c_i M_i`. For :math:`D = S - \tilde S` and
+    :math:`P = \partial W_f/\partial\tilde S = -a_f(2\alpha D^\top + 2\beta\operatorname{tr}D\,
+    \mathbb 1)`: :math:`\partial W_f/\partial\tilde G = -\tilde G^{-1}P\tilde S^\top`
+    (through :math:`\tilde G = \tilde B^\top\tilde B`, :math:`\partial/\partial\tilde B =
+    \tilde B(Q + Q^\top)`), :math:`\partial W_f/\partial\tilde c_i = 2\langle\tilde G^{-1}P,
+    M_i\rangle`, and :math:`\tilde c_i` is differentiated through :math:`\tilde a_f`,
+    :math:`|\tilde E_i|` and :math:`\tilde\varphi_i` (:func:`dihedral_angle_derivatives`).
+
+    Examples
+    --------
+    >>> import numpy as np, ddg
+    >>> V, F = ddg.icosphere(2)
+    >>> ddg.shells.shape_operator_bending_energy(V, V, F)
+    0.0
+    >>> W = ddg.shells.shape_operator_bending_energy(V, 2 * V, F)  # (tr S - tr S~)^2 ~ (2 - 1)^2
+    >>> bool(abs(W - 4 * np.pi) < 0.2)
+    True
+    """
+    alpha = _positive_scalar(alpha, "alpha", allow_zero=True)
+    beta = _positive_scalar(beta, "beta", allow_zero=True)
+    names = _check_derivatives(derivatives)
+    if names is not None and not set(names) <= {"value", "grad2"}:
+        raise ValueError(f"shape_operator_bending_energy implements 'value' and 'grad2' only "
+                         f"(the other derivatives are left open), got {derivatives!r}")
+    X, Y, topo = _shells(V_ref, V_def, F)
+    _check_hinge_faces(X, topo, "the shape operator", MeshError)
+    _check_hinge_faces(Y, topo, "the shape operator of the deformed shell", MeshError)
+    want_grad = names is not None and "grad2" in names
+    ref = _shape_operator_quantities(X, topo, False)
+    dfm = _shape_operator_quantities(Y, topo, want_grad)
+    a = ref["A"]
+    D = ref["S"] - dfm["S"]
+    trD = D[:, 0, 0] + D[:, 1, 1]
+    trD2 = np.einsum("fab,fba->f", D, D)
+    value = float(np.sum(a * (alpha * trD2 + beta * trD * trD)))
+    if names is None:
+        return value
+    out = {}
+    if "value" in names:
+        out["value"] = value
+    if want_grad:
+        n = topo.n_vertices
+        Fc = topo.F
+        P = -a[:, None, None] * (2 * alpha * D.transpose(0, 2, 1) + 2 * beta * trD[:, None, None] * _I3[:2, :2])
+        Gi, St = dfm["Ginv"], dfm["S"]
+        Q = -Gi @ P @ St.transpose(0, 2, 1)
+        Bm = np.stack([dfm["B1"], dfm["B2"]], axis=2)           # (m, 3, 2)
+        gB = Bm @ (Q + Q.transpose(0, 2, 1))
+        R = Gi @ P
+        wc = 2 * np.stack([R[:, 0, 0] + R[:, 0, 1] + R[:, 1, 0] + R[:, 1, 1], R[:, 0, 0], R[:, 1, 1]], axis=1)
+        A, ell, phi, c = dfm["A"], dfm["ell"], dfm["phi"], dfm["c"]
+        gA = np.sum(wc * 2 * np.sin(0.5 * phi) / ell, axis=1)
+        g = gA[:, None, None] * dfm["dA"]                          # (m, 3 corners, 3)
+        g[:, 1] += gB[:, :, 0]
+        g[:, 2] += gB[:, :, 1]
+        g[:, 0] -= gB[:, :, 0] + gB[:, :, 1]
+        gl = (wc * (-c / ell))[:, :, None] * dfm["E"] / ell[:, :, None]   # dW/d|E_i| * E_i/|E_i|
+        # E_0 = x2 - x1, E_1 = x0 - x2, E_2 = x1 - x0
+        for i, (head, tail) in enumerate(((2, 1), (0, 2), (1, 0))):
+            g[:, head] += gl[:, i]
+            g[:, tail] -= gl[:, i]
+        grad = _vertex_sum(n, Fc, g)
+        fe = dfm["fe"]
+        kphi = wc * A[:, None] * np.cos(0.5 * phi) / ell
+        inner = fe >= 0
+        k_e = np.bincount(fe[inner], weights=kphi[inner], minlength=dfm["flaps"].shape[0])
+        if k_e.size:
+            grad += _vertex_sum(n, dfm["flaps"], k_e[:, None, None] * dfm["dtheta"])
+        out["grad2"] = grad
+    return out

@@ -355,3 +355,48 @@ def test_no_nan_escapes_near_degenerate_deformations():
         assert np.isfinite(out[key]).all()
     for key in ("hess11", "hess22", "hess12"):
         assert np.isfinite(out[key].data).all()
+
+
+# --------------------------------------------------------------------------------------
+# the shape-operator bending energy (value and grad2)
+# --------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("config", ["random", "curved_rest", "flat_to_bent", "bent_to_flat"])
+@pytest.mark.parametrize("weights", [(0.0, 1.0), (1.0, 0.0), (0.3, 0.7)])
+def test_shape_operator_energy_taylor(config, weights):
+    X, Y, F = CONFIGS[config]
+    out = shells.shape_operator_bending_energy(X, Y, F, *weights, derivatives=("value", "grad2"))
+    v = _direction(X, 21)
+    dW = float(np.sum(out["grad2"] * v))
+    r = [abs(shells.shape_operator_bending_energy(X, Y + eps * v, F, *weights) - out["value"] - eps * dW)
+         for eps in EPS]
+    assert _slope(EPS, r) >= 1.9, r
+
+
+def test_shape_operator_energy_identities():
+    X, Y, F = CONFIGS["random"]
+    topo = ddg.Topology(F)
+    S = shells._shape_operator_quantities(X, topo, False)["S"]
+    assert np.allclose(S, ddg.triangle_shape_operators(X, F), rtol=1e-12, atol=1e-12)
+    E = shells.shape_operator_bending_energy
+    rest = E(X, X, F, 0.5, 0.5, derivatives=("value", "grad2"))
+    assert rest["value"] == 0.0 and np.abs(rest["grad2"]).max() < 1e-12
+    W = E(X, Y, F, 0.5, 0.5)
+    assert W > 0
+    rng = np.random.default_rng(9)
+    R = random_rotation(rng)
+    assert E(X, Y @ R.T + 1.0, F, 0.5, 0.5) == pytest.approx(W, rel=1e-12)
+    assert E(2.5 * X, 2.5 * Y, F, 0.5, 0.5) == pytest.approx(W, rel=1e-12)  # scale-invariant
+    g = E(X, Y, F, 0.5, 0.5, derivatives="grad2")["grad2"]
+    assert np.abs(g.sum(axis=0)).max() < 1e-11 * np.abs(g).max()
+    assert np.abs(np.cross(Y, g).sum(axis=0)).max() < 1e-11 * np.abs(g).max()
+    # on the unit sphere and its double: tr S ~ 2 and 1, so W ~ sum a_f (2 - 1)^2 ~ 4 pi
+    Vs, Fs = ddg.icosphere(3)
+    assert E(Vs, 2 * Vs, Fs) == pytest.approx(4 * np.pi, rel=0.02)
+    for bad in ({"derivatives": "hess22"}, {"derivatives": ("value", "grad1")}, {"alpha": -1.0}):
+        with pytest.raises(ValueError):
+            E(X, Y, F, **bad)
+    Yc = Y.copy()
+    Yc[F[0, 1]] = Yc[F[0, 0]]
+    with pytest.raises(ddg.MeshError, match="zero-area"):
+        E(X, Yc, F)
