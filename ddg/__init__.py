@@ -51,6 +51,9 @@ module                           what it holds (chapter)
                                  envelopes, minimizers), the Friesecke–James–Müller
                                  expansion with sympy, the membrane limit and its loss of
                                  convexity (Γ-convergence and thin limits)
+:mod:`ddg.solvers`               sparse Newton minimization with a modified Cholesky
+                                 (indefiniteness detected and shifted), load stepping and
+                                 progress reports (the shell chapters)
 :mod:`ddg.shells`                discrete shells: membrane and hinge bending energies of a
                                  deformation with exact gradients and Hessian blocks
                                  (Discrete shells)
@@ -212,7 +215,7 @@ from .convergence import (
     normal_deviation,
     weak_mean_curvature_error,
 )
-from . import cells, convergence, curvature, datastructures, elasticity, exercises, functions, gamma_convergence, geometry, io, laplacians, mesh, plates, quality, shapes, shells, subdivision, surfaces  # noqa: E402
+from . import cells, convergence, curvature, datastructures, elasticity, exercises, functions, gamma_convergence, geometry, io, laplacians, mesh, plates, quality, shapes, shells, solvers, subdivision, surfaces  # noqa: E402
 
 __version__ = "0.1.0"
 
@@ -328,6 +331,7 @@ __all__ = [
     "shells",
     "smooth",
     "solve_poisson",
+    "solvers",
     "steiner_edge_mean_curvature",
     "steiner_vertex_mean_curvature",
     "subdivision",

@@ -22,7 +22,8 @@ OUT = REPO / "binder" / "requirements.txt"
 
 # What the notebooks import, besides ddg (whose own dependencies come from pyproject.toml).
 RUNTIME = ["numpy", "scipy", "trimesh", "numba", "matplotlib", "pyvista", "vtk", "plotly",
-           "ipywidgets", "sympy", "ipykernel", "pillow", "libigl", "scikit-fem"]
+           "ipywidgets", "sympy", "ipykernel", "pillow", "libigl", "scikit-fem",
+           "cholespy"]
 
 
 def _norm(name: str) -> str:
