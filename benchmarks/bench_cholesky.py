@@ -15,6 +15,7 @@ Run::
     .venv/bin/python benchmarks/bench_cholesky.py     # writes benchmarks/results/cholesky.md
     .venv/bin/python benchmarks/bench_cholesky.py --quick   # the smallest size, printed only
     .venv/bin/python benchmarks/bench_cholesky.py --subdivisions 5 6 7   # other sizes
+    .venv/bin/python benchmarks/bench_cholesky.py --from-log LOG   # table of a run's output
 """
 
 from __future__ import annotations
@@ -140,6 +141,11 @@ def main(quick: bool = False, subdivisions=None) -> None:
             r.update(method=m, faces=len(F), vertices=len(V), N=H.shape[0], nnz=H.nnz)
             rows.append(r)
             print(json.dumps(r), flush=True)
+    render(rows, write=not quick)
+
+
+def render(rows: list, write: bool = True) -> None:
+    """Write benchmarks/results/cholesky.md from the measured rows (or print it)."""
     mach = machine()
     vers = []
     for pkg in ("scipy", "cholespy", "scikit-sparse"):
@@ -180,8 +186,32 @@ def main(quick: bool = False, subdivisions=None) -> None:
             f"{_fmt(r.get('refactor'))} | {_fmt(r.get('solve1'))} | {_fmt(r.get('solve3'))} "
             f"| {r['memory'] / 2**20:.0f} MiB | "
             f"{'' if r.get('nnz_factor') is None else r['nnz_factor']} | {r['residual']:.1e} |")
+    lines += [
+        "",
+        "## Choice",
+        "",
+        "`backend=\"auto\"` takes the first available of `ddg.solvers.BACKENDS` = "
+        "(`cholmod`, `cholespy`, `scipy`). CHOLMOD through scikit-sparse is the fastest: at "
+        "81 920 faces 1.4x faster than `cholespy` on the first factorization and 2.5x on a "
+        "refactorization (it keeps its analysis; `cholespy`'s interface cannot), at 1.5x "
+        "its memory. But it builds against the system's SuiteSparse (Debian's "
+        "`libsuitesparse-dev` 5.12 builds scikit-sparse 0.4.16; 0.5.x needs SuiteSparse 7), "
+        "so it is used when importable and is not a dependency. `cholespy` (a wheel, "
+        "CHOLMOD inside, no system package) is the dependency: it reports indefinite "
+        "matrices itself, has the smallest memory and the fastest solves. The SuperLU "
+        "fallback needs nothing beyond SciPy; at 20 480 faces it was within 1.4x of the "
+        "two, at two to four times their memory. SciPy's `splu` with its defaults and "
+        "`spsolve` (neither tells definiteness) were the slowest: 1.2-1.6x CHOLMOD's first "
+        "factorization (2.4x in an earlier run of the smallest size), 3.4x its "
+        "refactorization and 3-5x its solves.",
+        "",
+        "Caveats: a shared 2-core machine with other jobs running (load about 3), one run "
+        "per entry; the run was stopped after `cholmod` and `cholespy` at 81 920 faces "
+        "(the other methods and 327 680 faces: `--subdivisions 6 7`); Debian's SuiteSparse runs on the reference BLAS here, which slows "
+        "CHOLMOD's supernodal factorization (an optimized BLAS would favour `cholmod`).",
+    ]
     out = HERE / "results" / "cholesky.md"
-    if not quick:
+    if write:
         out.write_text("\n".join(lines) + "\n", encoding="utf-8")
         print(f"wrote {out}")
     else:
@@ -193,6 +223,10 @@ if __name__ == "__main__":
         memory_child(sys.argv[2], int(sys.argv[3]))
     else:
         subs = None
+        if "--from-log" in sys.argv:   # the JSON lines a run printed: write the table
+            log = Path(sys.argv[sys.argv.index("--from-log") + 1]).read_text().splitlines()
+            render([json.loads(ln) for ln in log if ln.startswith("{")])
+            sys.exit()
         if "--subdivisions" in sys.argv:
             subs = tuple(int(a) for a in sys.argv[sys.argv.index("--subdivisions") + 1:])
         main(quick="--quick" in sys.argv, subdivisions=subs)
