@@ -19,6 +19,9 @@ import math
 
 import numba
 import numpy as np
+from llvmlite import ir
+from numba.core import cgutils, types
+from numba.extending import intrinsic
 
 __all__: list[str] = []
 
@@ -33,6 +36,44 @@ def _jit(fn):
         return numba.njit(cache=True, nogil=True)(fn)
     except RuntimeError:  # "cannot cache function ...: no locator available"
         return numba.njit(nogil=True)(fn)
+
+
+@intrinsic
+def _prefetch(typingctx, arr, i):
+    """Ask the processor to fetch the cache line of ``arr[i]`` (row ``i`` of a 2-D array).
+
+    A hint (LLVM's ``prefetch``, for reading and writing, kept in all cache levels), with no
+    effect on any value and no bounds check needed: it never faults. The loops that read
+    or update rows of ``V`` or of a per-vertex output at the corners of the faces wait on
+    one cache miss after another (the vertices of consecutive faces are scattered over
+    memory); fetching the rows of the face ``_AHEAD`` faces on while this one is computed
+    keeps several misses in flight (measured: about twice as fast on meshes of 10^5 faces
+    and more).
+    """
+    def codegen(context, builder, sig, args):
+        aty = sig.args[0]
+        ary = context.make_array(aty)(context, builder, args[0])
+        zero = context.get_constant(types.intp, 0)
+        idx = context.cast(builder, args[1], sig.args[1], types.intp)
+        ptr = cgutils.get_item_pointer2(
+            context, builder, data=ary.data, shape=cgutils.unpack_tuple(builder, ary.shape),
+            strides=cgutils.unpack_tuple(builder, ary.strides), layout=aty.layout,
+            inds=[idx] + [zero] * (aty.ndim - 1), wraparound=False, boundscheck=False)
+        i8p = ir.IntType(8).as_pointer()
+        i32 = ir.IntType(32)
+        fnty = ir.FunctionType(ir.VoidType(), [i8p, i32, i32, i32])
+        fn = cgutils.get_or_insert_function(builder.module, fnty, "llvm.prefetch.p0i8")
+        # rw = 1 (write), locality = 3 (keep), cache type = 1 (data)
+        builder.call(fn, [builder.bitcast(ptr, i8p), ir.Constant(i32, 1), ir.Constant(i32, 3),
+                          ir.Constant(i32, 1)])
+        return context.get_dummy_value()
+
+    if not isinstance(arr, types.Array) or not isinstance(i, types.Integer):
+        return None
+    return types.void(arr, i), codegen
+
+
+_AHEAD = 8  # faces: how far ahead _prefetch fetches the rows of the corners
 
 
 @_jit
@@ -81,6 +122,11 @@ def scaled_face_areas(V, F, lo, hi, scale, out):
     """Faces ``lo:hi``: ``out[f] = scale * 2 A_f`` (for :func:`ddg.face_areas`; the
     areas-only case of ``face_kernel``)."""
     for f in range(lo, hi):
+        g = f + _AHEAD  # see _prefetch
+        if g < hi:
+            _prefetch(V, F[g, 0])
+            _prefetch(V, F[g, 1])
+            _prefetch(V, F[g, 2])
         ax, ay, az, bx, by, bz, nx, ny, nz = _edges_and_cross(V, F, f)
         out[f] = scale * math.sqrt(nx * nx + ny * ny + nz * nz)
 
@@ -99,6 +145,11 @@ def face_kernel(V, F, lo, hi, unit, dbl, cross, dots, sqlen):
     want_dots = dots.shape[0] > 0
     want_sqlen = sqlen.shape[0] > 0
     for f in range(lo, hi):
+        g = f + _AHEAD  # see _prefetch
+        if g < hi:
+            _prefetch(V, F[g, 0])
+            _prefetch(V, F[g, 1])
+            _prefetch(V, F[g, 2])
         ax, ay, az, bx, by, bz, nx, ny, nz = _edges_and_cross(V, F, f)
         d = math.sqrt(nx * nx + ny * ny + nz * nz)
         dbl[f] = d
@@ -131,10 +182,20 @@ def vertex_normal_sums(V, F, mode, out):
     on any.
     """
     bad = 0
-    for f in range(F.shape[0]):
+    hi = F.shape[0]
+    for f in range(hi):
         # written out face by face and corner by corner: through a helper returning the
         # terms and a loop over (corner, weight) pairs this compiles to code about half
         # as fast
+        g = f + _AHEAD  # see _prefetch: the rows of V read and of out updated
+        if g < hi:
+            a, b, c = F[g, 0], F[g, 1], F[g, 2]
+            _prefetch(V, a)
+            _prefetch(V, b)
+            _prefetch(V, c)
+            _prefetch(out, a)
+            _prefetch(out, b)
+            _prefetch(out, c)
         i, j, k = F[f, 0], F[f, 1], F[f, 2]
         xi, yi, zi = V[i, 0], V[i, 1], V[i, 2]
         ax, ay, az = V[j, 0] - xi, V[j, 1] - yi, V[j, 2] - zi
@@ -185,6 +246,11 @@ def vertex_normal_terms(V, F, lo, hi, mode, N, W):
     """
     bad = 0
     for f in range(lo, hi):
+        g = f + _AHEAD  # see _prefetch
+        if g < hi:
+            _prefetch(V, F[g, 0])
+            _prefetch(V, F[g, 1])
+            _prefetch(V, F[g, 2])
         i, j, k = F[f, 0], F[f, 1], F[f, 2]  # written out, as in vertex_normal_sums
         xi, yi, zi = V[i, 0], V[i, 1], V[i, 2]
         ax, ay, az = V[j, 0] - xi, V[j, 1] - yi, V[j, 2] - zi
