@@ -521,7 +521,7 @@ def connectivity_defect(F, n, corner):
 
 
 @_jit
-def topology_arrays(F, n):
+def topology_arrays(F, n, buffers):
     """The connectivity of :class:`ddg.Topology`, in one sweep over the vertices.
 
     Halfedge ``h = 3 f + c`` runs from ``F[f, (c + 1) % 3]`` to ``F[f, (c + 2) % 3]``. The
@@ -544,6 +544,11 @@ def topology_arrays(F, n):
     unreferenced vertex, 5 a vertex whose fan walk does not reach all its faces. The
     per-edge arrays are views of the first ``n_e`` rows of buffers of ``3 m`` rows (rows
     never written take no memory).
+
+    ``buffers`` are the output and scratch arrays, allocated by the caller
+    (:func:`topology_buffers`): NumPy asks the kernel for huge pages for large arrays,
+    and writing some 70 MB (at 300k faces) into memory allocated here, in pages of 4 kB,
+    took about half the time of the whole construction in page faults.
     """
     m = F.shape[0]
     nh = 3 * m
@@ -551,13 +556,18 @@ def topology_arrays(F, n):
         a, b, c = F[f, 0], F[f, 1], F[f, 2]
         if a == b or b == c or c == a:
             return _no_topology(1)
-    origin = np.empty(nh, dtype=np.int64)
+    origin, corner, edges, efaces, ecorner, flaps, boundary, he_edge, twin, vh, ring_he = buffers
     for f in range(m):
         origin[3 * f], origin[3 * f + 1], origin[3 * f + 2] = F[f, 1], F[f, 2], F[f, 0]
     # corners grouped by vertex: ptr[v + 1] counts, then starts; filling moves it on to
     # the end of v, where v + 1 starts
     ptr = np.zeros(n + 2, dtype=np.int64)
     for f in range(m):
+        g = f + _AHEAD  # see _prefetch
+        if g < m:
+            _prefetch(ptr, F[g, 0] + 2)
+            _prefetch(ptr, F[g, 1] + 2)
+            _prefetch(ptr, F[g, 2] + 2)
         ptr[F[f, 0] + 2] += 1
         ptr[F[f, 1] + 2] += 1
         ptr[F[f, 2] + 2] += 1
@@ -569,24 +579,18 @@ def topology_arrays(F, n):
             unreferenced = True
         most = max(most, d)
         ptr[v + 2] += ptr[v + 1]
-    corner = np.empty(nh, dtype=np.int64)
     for f in range(m):
+        g = f + _AHEAD
+        if g < m:
+            _prefetch(ptr, F[g, 0] + 1)
+            _prefetch(ptr, F[g, 1] + 1)
+            _prefetch(ptr, F[g, 2] + 1)
         for c in range(3):
             v = F[f, c]
             p = ptr[v + 1]
             corner[p] = 3 * f + c
             ptr[v + 1] = p + 1
     ptr = ptr[:n + 1]
-    # outputs; per-edge buffers for at most 3 m edges
-    edges = np.empty((nh, 2), dtype=np.int64)
-    efaces = np.empty((nh, 2), dtype=np.int64)
-    ecorner = np.empty((nh, 2), dtype=np.int64)
-    flaps = np.empty((nh, 4), dtype=np.int64)
-    boundary = np.empty(nh, dtype=np.bool_)
-    he_edge = np.empty(nh, dtype=np.int64)
-    twin = np.empty(nh, dtype=np.int64)
-    vh = np.empty(n, dtype=np.int64)
-    ring_he = np.empty(nh, dtype=np.int64)
     # per-vertex buffers: corner p has face fc[p], corner index cc[p], tip t[p], origin
     # o[p]; key[] holds (w, p, incoming) packed, sorted by w
     fc = np.empty(most, dtype=np.int64)
@@ -609,6 +613,12 @@ def topology_arrays(F, n):
         d = ptr[v + 1] - s
         if d == 0:
             continue
+        if v + 2 < n:  # see _prefetch: the faces, halfedge entries of the vertex after next
+            for q in range(ptr[v + 2], ptr[v + 3]):
+                f3 = corner[q] - corner[q] % 3
+                _prefetch(F, f3 // 3)
+                _prefetch(he_edge, f3)
+                _prefetch(twin, f3)
         for p in range(d):
             h = corner[s + p]
             f = h // 3
@@ -717,6 +727,19 @@ def topology_arrays(F, n):
         return _no_topology(5)
     return (0, edges[:n_e], he_edge, efaces[:n_e], flaps[:n_e], ecorner[:n_e], boundary[:n_e],
             origin, twin, vh, ptr, ring_he)
+
+
+def topology_buffers(m, n):
+    """The ``buffers`` of :func:`topology_arrays` for ``m`` faces and ``n`` vertices:
+    ``(origin, corner, edges, edge_faces, edge_flap_corners, edge_flaps, is_boundary_edge,
+    halfedge_edge, halfedge_twin, vertex_halfedge, ring_he)``, the per-edge ones with
+    ``3 m`` rows (at most one edge per halfedge), all uninitialized."""
+    nh = 3 * m
+    i8 = np.int64
+    return (np.empty(nh, dtype=i8), np.empty(nh, dtype=i8), np.empty((nh, 2), dtype=i8),
+            np.empty((nh, 2), dtype=i8), np.empty((nh, 2), dtype=i8), np.empty((nh, 4), dtype=i8),
+            np.empty(nh, dtype=np.bool_), np.empty(nh, dtype=i8), np.empty(nh, dtype=i8),
+            np.empty(n, dtype=i8), np.empty(nh, dtype=i8))
 
 
 @_jit

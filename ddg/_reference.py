@@ -400,7 +400,7 @@ def connectivity_defect(F, n):
     return 2 if defect2[first[0]] else 3
 
 
-def topology_arrays(F, n):
+def topology_arrays(F, n, buffers=None):
     r"""The connectivity of :class:`ddg.Topology` with whole-array NumPy.
 
     The halfedges are grouped by undirected edge with one sort of the keys
@@ -412,6 +412,8 @@ def topology_arrays(F, n):
     ----------
     F : (m, 3) int array, indices in ``0 .. n-1``
     n : int
+    buffers : ignored
+        The kernel's preallocated output and scratch arrays; the twin allocates its own.
 
     Returns
     -------

@@ -774,7 +774,7 @@ class Topology:
         n = int(F.max()) + 1 if n_vertices is None else int(n_vertices)
         m = F.shape[0]
         (status, edges, he_edge, efaces, flaps, ecorner, boundary, origin, twin, vh, ptr,
-         ring_he) = _kernels.topology_arrays(F, n)
+         ring_he) = _kernels.topology_arrays(F, n, _kernels.topology_buffers(m, n))
         if status:
             _topology_numpy(F, n)  # raises, naming the offending elements
             raise MeshError("not an oriented manifold mesh")  # pragma: no cover - both agree

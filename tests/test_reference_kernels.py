@@ -296,7 +296,7 @@ _TOPOLOGY_MESHES = [mesh for mesh in UNIT_SCALE] + [("icosphere5", *ddg.icospher
 @pytest.mark.parametrize("name, V, F", _TOPOLOGY_MESHES, ids=[m[0] for m in _TOPOLOGY_MESHES])
 def test_topology_arrays(name, V, F):
     F = np.ascontiguousarray(F, dtype=np.int64)
-    got = _kernels.topology_arrays(F, len(V))
+    got = _kernels.topology_arrays(F, len(V), _kernels.topology_buffers(len(F), len(V)))
     want = ref.topology_arrays(F, len(V))
     assert got[0] == want[0] == 0
     for a, b in zip(got[1:], want[1:]):
@@ -330,7 +330,7 @@ def test_topology_arrays_on_damaged_meshes(name, V, F):
             G[rng.integers(0, len(G))] = G[rng.integers(0, len(G)), [0, 0, 1]] if trial % 10 == 4 else G[0]
         G = np.ascontiguousarray(G)
         code = ref.topology_arrays(G, size)[0]
-        assert _kernels.topology_arrays(G, size)[0] == code, (trial, kind)
+        assert _kernels.topology_arrays(G, size, _kernels.topology_buffers(len(G), size))[0] == code, (trial, kind)
         seen.add(code)
     assert len(seen) >= 3, seen
 
