@@ -118,17 +118,36 @@ def _edges_and_cross(V, F, f):
 
 
 @_jit
+def _out_of_range(F, f, n):
+    """Whether face ``f`` has a vertex index outside ``0 .. n-1``."""
+    i, j, k = F[f, 0], F[f, 1], F[f, 2]
+    return (i | j | k) < 0 or i >= n or j >= n or k >= n
+
+
+@_jit
 def scaled_face_areas(V, F, lo, hi, scale, out):
     """Faces ``lo:hi``: ``out[f] = scale * 2 A_f`` (for :func:`ddg.face_areas`; the
-    areas-only case of ``face_kernel``)."""
+    areas-only case of ``face_kernel``).
+
+    Returns the number of faces with a vertex index outside ``0 .. len(V) - 1``, which are
+    skipped (``out[f]`` not written): the index check made while the faces are read, so
+    that :func:`ddg.face_areas` needs no pass of its own over ``F`` (checking costs
+    nothing measurable here); the caller raises on any.
+    """
+    n = V.shape[0]
+    bad = 0
     for f in range(lo, hi):
         g = f + _AHEAD  # see _prefetch
         if g < hi:
             _prefetch(V, F[g, 0])
             _prefetch(V, F[g, 1])
             _prefetch(V, F[g, 2])
+        if _out_of_range(F, f, n):
+            bad += 1
+            continue
         ax, ay, az, bx, by, bz, nx, ny, nz = _edges_and_cross(V, F, f)
         out[f] = scale * math.sqrt(nx * nx + ny * ny + nz * nz)
+    return bad
 
 
 @_jit
@@ -140,16 +159,24 @@ def face_kernel(V, F, lo, hi, unit, dbl, cross, dots, sqlen):
     rejects); ``dots[f, c]`` = dot product of
     the two edges leaving corner ``c``; ``sqlen[f, c]`` = squared length of the edge
     opposite corner ``c`` (see :func:`ddg.geometry._face_quantities`).
+
+    Returns the number of faces with a vertex index outside ``0 .. len(V) - 1``, which are
+    skipped (nothing written), as in :func:`scaled_face_areas`; the caller raises on any.
     """
     want_cross = cross.shape[0] > 0
     want_dots = dots.shape[0] > 0
     want_sqlen = sqlen.shape[0] > 0
+    n = V.shape[0]
+    bad = 0
     for f in range(lo, hi):
         g = f + _AHEAD  # see _prefetch
         if g < hi:
             _prefetch(V, F[g, 0])
             _prefetch(V, F[g, 1])
             _prefetch(V, F[g, 2])
+        if _out_of_range(F, f, n):
+            bad += 1
+            continue
         ax, ay, az, bx, by, bz, nx, ny, nz = _edges_and_cross(V, F, f)
         d = math.sqrt(nx * nx + ny * ny + nz * nz)
         dbl[f] = d
@@ -169,6 +196,7 @@ def face_kernel(V, F, lo, hi, unit, dbl, cross, dots, sqlen):
                 sqlen[f, 0] = ex * ex + ey * ey + ez * ez
                 sqlen[f, 1] = bx * bx + by * by + bz * bz
                 sqlen[f, 2] = ax * ax + ay * ay + az * az
+    return bad
 
 
 @_jit

@@ -157,6 +157,12 @@ def face_kernel(V, F, unit=False):
         :math:`\theta_c = \operatorname{atan2}(2A_f, \mathrm{dots}_c)`.
     sqlen : (m, 3) float array
         ``sqlen[f, c]`` = squared length of the edge opposite corner ``c`` (length²).
+
+    Notes
+    -----
+    The indices must lie in ``0 .. n-1``. The kernel also returns the number of faces with
+    an index outside that range, which it skips (writing nothing); the twin has no such
+    faces to skip.
     """
     a, b, e = _edges(V, F)
     cross = np.cross(a, b)
@@ -174,7 +180,8 @@ def scaled_face_areas(V, F, scale):
 
     :math:`\mathrm{scale}\cdot 2A_f = \mathrm{scale}\,\lVert (x_j - x_i)\times(x_k - x_i)\rVert`,
     eq. (fg-metric-area); :func:`ddg.face_areas` passes ``scale = 1/2`` (times the power of
-    two by which it rescaled ``V``, see :mod:`ddg.geometry`).
+    two by which it rescaled ``V``, see :mod:`ddg.geometry`). Indices in ``0 .. n-1``;
+    the kernel skips and counts faces with others, as :func:`face_kernel` does.
     """
     return scale * face_kernel(V, F)[0]
 

@@ -33,7 +33,8 @@ import numpy as np
 
 from . import _kernels
 from .errors import MeshError
-from .mesh import _listing, _unscale, as_mesh, as_scaled_mesh, as_vertices
+from .mesh import (Topology, _face_array, _listing, _scaled_vertices, _unscale, as_faces, as_mesh,
+                   as_scaled_mesh, as_vertices)
 
 __all__ = [
     "closest_points_on_mesh",
@@ -159,22 +160,47 @@ def _face_quantities(V, F, *, cross=False, dots=False, sqlen=False, unit=False):
         out["sqlen"] = np.empty((m, 3))
     args = (out["dbl"], out.get("cross", _NONE), out.get("dots", _NONE), out.get("sqlen", _NONE))
 
+    counts = []
+
     def kernel(lo, hi):
-        _kernels.face_kernel(V, F, lo, hi, unit, *args)
+        counts.append(_kernels.face_kernel(V, F, lo, hi, unit, *args))
 
     _run_blocks(kernel, m)
+    _check_range(F, V, sum(counts))
     return out
 
 
 def _scaled_areas(V, F, scale: float) -> np.ndarray:
-    """``scale * 2 A_f`` for every face, shape (m,); ``V``, ``F`` as returned by :func:`~ddg.mesh.as_mesh`."""
+    """``scale * 2 A_f`` for every face, shape (m,); ``V``, ``F`` as returned by
+    :func:`_per_face_mesh` or :func:`~ddg.mesh.as_mesh`."""
     out = np.empty(F.shape[0])
+    counts = []
 
     def kernel(lo, hi):
-        _kernels.scaled_face_areas(V, F, lo, hi, scale, out)
+        counts.append(_kernels.scaled_face_areas(V, F, lo, hi, scale, out))
 
     _run_blocks(kernel, F.shape[0])
+    _check_range(F, V, sum(counts))
     return out
+
+
+def _per_face_mesh(V, F):
+    """:func:`~ddg.mesh.as_scaled_mesh` of ``(V, F)`` (``topo`` left out) but for the index
+    range of a face array, which the per-face kernels check while they read the faces
+    (:func:`_face_quantities`, :func:`_scaled_areas`): one pass over ``F`` less."""
+    if isinstance(F, Topology):
+        V, F, _, e = as_scaled_mesh(V, F)
+        return V, F, e
+    V, e = _scaled_vertices(V)
+    return V, _face_array(F), e
+
+
+def _check_range(F, V, bad: int) -> None:
+    """Raise the error of :func:`~ddg.mesh.as_faces` if the kernels found ``bad`` faces
+    with an index outside ``0 .. len(V) - 1``."""
+    if bad:
+        as_faces(F, V.shape[0])  # raises, naming the faces
+        raise MeshError("F has vertex indices out of range")  # pragma: no cover - both agree
 
 
 def _scatter_corners(F, W, n):
@@ -207,13 +233,13 @@ def face_areas(V, F) -> np.ndarray:
     >>> ddg.face_areas(V, [[0, 1, 2]])
     array([0.5])
     """
-    V, F, _, e = as_scaled_mesh(V, F)
+    V, F, e = _per_face_mesh(V, F)
     return _unscale(_scaled_areas(V, F, 0.5), 2, e, "the face areas")
 
 
 def surface_area(V, F) -> float:
     """Total area ``sum_f A_f`` of the mesh (length²)."""
-    V, F, _, e = as_scaled_mesh(V, F)
+    V, F, e = _per_face_mesh(V, F)
     return float(_unscale(np.array([_scaled_areas(V, F, 0.5).sum()]), 2, e, "the surface area")[0])
 
 
@@ -249,7 +275,7 @@ def face_normals(V, F) -> np.ndarray:
     >>> ddg.face_normals(V, [[0, 1, 2]])
     array([[0., 0., 1.]])
     """
-    V, F, _, _ = as_scaled_mesh(V, F)
+    V, F, _ = _per_face_mesh(V, F)
     q = _face_quantities(V, F, cross=True, unit=True)
     if not (q["dbl"] > 0).all():
         raise _zero_area_error(q["dbl"], "the face normal")
@@ -306,7 +332,7 @@ def corner_angles(V, F) -> np.ndarray:
     >>> np.degrees(ddg.corner_angles(V, [[0, 1, 2]])).round(6)
     array([[90., 45., 45.]])
     """
-    V, F, _, _ = as_scaled_mesh(V, F)
+    V, F, _ = _per_face_mesh(V, F)
     q = _face_quantities(V, F, dots=True)
     # |a x b| is twice the face area at each of the three corners
     return np.arctan2(q["dbl"][:, None], q["dots"])
@@ -324,7 +350,7 @@ def corner_cotangents(V, F) -> np.ndarray:
     MeshError
         On zero-area faces (named), where the cotangent is infinite.
     """
-    V, F, _, _ = as_scaled_mesh(V, F)
+    V, F, _ = _per_face_mesh(V, F)
     q = _face_quantities(V, F, dots=True)
     if not (q["dbl"] > 0).all():
         raise _zero_area_error(q["dbl"], "the corner cotangent")

@@ -206,14 +206,7 @@ def as_faces(F, n_vertices: int | None = None) -> np.ndarray:
         If ``F`` is not an integer ``(m, 3)`` array, is empty, or (with ``n_vertices``)
         holds an index out of range (the message names the faces).
     """
-    F = np.asarray(F)
-    if F.ndim != 2 or F.shape[1] != 3:
-        raise MeshError(f"F must have shape (m, 3) (triangles), got {F.shape}")
-    if F.shape[0] == 0:
-        raise MeshError("F has no faces")
-    if not np.issubdtype(F.dtype, np.integer):
-        raise MeshError(f"F must hold integer vertex indices, got dtype {F.dtype}")
-    F = np.ascontiguousarray(F, dtype=np.int64)
+    F = _face_array(F)
     lo, hi = _kernels.index_bounds(F.reshape(-1))  # one pass instead of min() and max()
     if lo < 0 or (n_vertices is not None and hi >= n_vertices):
         bound = n_vertices if n_vertices is not None else "n"
@@ -222,6 +215,18 @@ def as_faces(F, n_vertices: int | None = None) -> np.ndarray:
             f"F has vertex indices out of range [0, {bound}) in faces {_listing(bad)}"
         )
     return F
+
+
+def _face_array(F) -> np.ndarray:
+    """The checks of :func:`as_faces` but the index range, and its conversion."""
+    F = np.asarray(F)
+    if F.ndim != 2 or F.shape[1] != 3:
+        raise MeshError(f"F must have shape (m, 3) (triangles), got {F.shape}")
+    if F.shape[0] == 0:
+        raise MeshError("F has no faces")
+    if not np.issubdtype(F.dtype, np.integer):
+        raise MeshError(f"F must hold integer vertex indices, got dtype {F.dtype}")
+    return np.ascontiguousarray(F, dtype=np.int64)
 
 
 def _halfedge_keys(F: np.ndarray):

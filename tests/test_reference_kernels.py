@@ -142,6 +142,29 @@ def test_scaled_face_areas(name, V, F):
         assert np.array_equal(out, ref.scaled_face_areas(V, F, scale))
 
 
+def test_face_kernels_skip_and_count_faces_with_indices_out_of_range():
+    V, F = _c(*ddg.icosphere(2))
+    m, n = len(F), len(V)
+    G = F.copy()
+    G[[3, 40], 1] = n  # one past the end
+    G[41, 2] = -1
+    G[77] = [-5, n + 3, 2]
+    bad = [3, 40, 41, 77]
+    good = np.setdiff1d(np.arange(m), bad)
+    out = np.full(m, -1.0)
+    assert _kernels.scaled_face_areas(V, G, 0, m, 0.5, out) == 4
+    assert (out[bad] == -1.0).all()  # skipped: not written
+    assert np.array_equal(out[good], ref.scaled_face_areas(V, F, 0.5)[good])
+    arrays = np.full(m, -1.0), np.full((m, 3), -1.0), np.full((m, 3), -1.0), np.full((m, 3), -1.0)
+    assert _kernels.face_kernel(V, G, 0, m // 2, True, *arrays) + \
+        _kernels.face_kernel(V, G, m // 2, m, True, *arrays) == 4
+    for got, want in zip(arrays, ref.face_kernel(V, F, True)):
+        assert (got[bad] == -1.0).all()
+        assert np.array_equal(got[good], want[good])
+    assert _kernels.scaled_face_areas(V, F, 0, m, 0.5, out) == 0
+    assert _kernels.face_kernel(V, F, 0, m, True, *arrays) == 0
+
+
 def test_degenerate_faces_have_the_values_the_kernel_defines():
     V, F = _c(*_with_degenerate_faces(*ddg.icosphere(1)))
     dbl, unit, dots, sqlen = ref.face_kernel(V, F, unit=True)
