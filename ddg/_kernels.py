@@ -265,6 +265,62 @@ def vertex_normal_sums(V, F, mode, out):
 
 
 @_jit
+def vertex_area_sums(V, F, mixed, out):
+    """``out[v] += `` the Voronoi (``mixed``: Meyer's mixed) area of every corner at ``v``,
+    for :func:`ddg.vertex_areas`, in one pass over the faces.
+
+    Per face, with ``dots`` and ``sqlen`` of :func:`face_kernel`: ``lc[c] = sqlen[c] *
+    dots[c] / (8 dbl)`` (an eighth of the squared length times the cotangent), corner ``c``
+    gets ``lc[c + 1] + lc[c + 2]``; with ``mixed``, in a face with an obtuse corner
+    (``dots < 0``) it gets ``dbl / 4`` at that corner and ``dbl / 8`` at the others. The
+    terms are added in face order, corner by corner (the order of ``np.bincount``).
+    Returns the number of faces with zero (or non-finite) area, which are skipped; the
+    caller raises on any.
+    """
+    hi = F.shape[0]
+    bad = 0
+    for f in range(hi):
+        g = f + _AHEAD  # see _prefetch
+        if g < hi:
+            _prefetch(V, F[g, 0])
+            _prefetch(V, F[g, 1])
+            _prefetch(V, F[g, 2])
+            _prefetch(out, F[g, 0])
+            _prefetch(out, F[g, 1])
+            _prefetch(out, F[g, 2])
+        i, j, k = F[f, 0], F[f, 1], F[f, 2]
+        xi, yi, zi = V[i, 0], V[i, 1], V[i, 2]
+        ax, ay, az = V[j, 0] - xi, V[j, 1] - yi, V[j, 2] - zi
+        bx, by, bz = V[k, 0] - xi, V[k, 1] - yi, V[k, 2] - zi
+        nx, ny, nz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+        d = math.sqrt(nx * nx + ny * ny + nz * nz)
+        if not d > 0.0:
+            bad += 1
+            continue
+        ex, ey, ez = bx - ax, by - ay, bz - az
+        d0 = ax * bx + ay * by + az * bz
+        d1 = -(ax * ex + ay * ey + az * ez)
+        d2 = bx * ex + by * ey + bz * ez
+        if mixed and (d0 < 0.0 or d1 < 0.0 or d2 < 0.0):
+            qa = 0.125 * d
+            w0 = 2.0 * qa if d0 < 0.0 else qa
+            w1 = 2.0 * qa if d1 < 0.0 else qa
+            w2 = 2.0 * qa if d2 < 0.0 else qa
+        else:
+            d8 = 8.0 * d
+            l0 = (ex * ex + ey * ey + ez * ez) * d0 / d8
+            l1 = (bx * bx + by * by + bz * bz) * d1 / d8
+            l2 = (ax * ax + ay * ay + az * az) * d2 / d8
+            w0 = l1 + l2
+            w1 = l2 + l0
+            w2 = l0 + l1
+        out[i] += w0
+        out[j] += w1
+        out[k] += w2
+    return bad
+
+
+@_jit
 def vertex_normal_terms(V, F, lo, hi, mode, N, W):
     """Faces ``lo:hi`` of :func:`vertex_normal_sums` as separate terms (for threads).
 

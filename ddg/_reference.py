@@ -53,6 +53,7 @@ __all__ = [
     "scaled_face_areas",
     "topology_arrays",
     "triangle_upper_bounds",
+    "vertex_area_sums",
     "vertex_normal_gather",
     "vertex_normal_sums",
     "vertex_normal_terms",
@@ -249,6 +250,43 @@ def vertex_normal_gather(F, N, W, n, vlo=0, vhi=None):
     out[:vlo] = 0.0
     out[vhi:] = 0.0
     return out
+
+
+def vertex_area_sums(V, F, mixed):
+    r"""Voronoi or mixed area of every vertex, summed from the corners (eq. voronoi-area).
+
+    Parameters
+    ----------
+    V : (n, 3) float array
+    F : (m, 3) int array
+    mixed : bool
+        Meyer's mixed cell: in a face with an obtuse corner, :math:`A_T/2` at that corner
+        and :math:`A_T/4` at the two others instead of the Voronoi parts.
+
+    Returns
+    -------
+    out : (n,) float array
+        :math:`\tfrac18 \sum (\lVert x_i - x_k\rVert^2\cot\theta_j + \lVert x_i -
+        x_j\rVert^2\cot\theta_k)` over the faces at each vertex (length²), with
+        :math:`\cot\theta_c = \mathrm{dots}_c / 2A_f` written as ``sqlen * dots / (8 dbl)``;
+        faces of zero area are skipped.
+    bad : int
+        The number of faces skipped (the caller raises on any).
+    """
+    dbl, _, dot, l2 = face_kernel(V, F)
+    bad = ~(dbl > 0)
+    with np.errstate(divide="ignore", invalid="ignore"):  # zero-area faces: dropped below
+        lc = l2 * dot / (8.0 * dbl)[:, None]
+        vor = lc[:, [1, 2, 0]] + lc[:, [2, 0, 1]]
+    if mixed:
+        obtuse_corner = dot < 0
+        obtuse_face = obtuse_corner.any(axis=1)
+        qa = 0.125 * dbl[obtuse_face, None]
+        vor[obtuse_face] = np.where(obtuse_corner[obtuse_face], 2.0 * qa, qa)
+    vor[bad] = 0.0
+    out = np.zeros(len(V))
+    np.add.at(out, F[~bad].reshape(-1), vor[~bad].reshape(-1))  # in face order
+    return out, int(bad.sum())
 
 
 def vertex_normal_sums(V, F, mode):

@@ -203,11 +203,6 @@ def _check_range(F, V, bad: int) -> None:
         raise MeshError("F has vertex indices out of range")  # pragma: no cover - both agree
 
 
-def _scatter_corners(F, W, n):
-    """``out[v] = sum of W[f, c] over corners (f, c) with F[f, c] == v``, shape (n,)."""
-    return np.bincount(F.reshape(-1), weights=W.reshape(-1), minlength=n)
-
-
 def face_areas(V, F) -> np.ndarray:
     r"""Area of every triangle.
 
@@ -537,21 +532,12 @@ def vertex_areas(V, F, kind: str = "mixed") -> np.ndarray:
     if kind == "barycentric":
         A = _scaled_areas(V, F, 1.0 / 6.0)  # a third of each face area
         return _unscale(np.bincount(F.reshape(-1), weights=np.repeat(A, 3), minlength=n), 2, e, what)
-    q = _face_quantities(V, F, dots=True, sqlen=True)
-    dbl, dot, l2 = q["dbl"], q["dots"], q["sqlen"]
-    if not (dbl > 0).all():
-        raise _zero_area_error(dbl, "the Voronoi area")
-    # cot at corner c is dot_c / (2A); corner c gets 1/8 (l2[c+1] cot[c+1] + l2[c+2] cot[c+2])
-    lc = l2 * dot
-    lc /= (8.0 * dbl)[:, None]
-    vor = lc[:, [1, 2, 0]] + lc[:, [2, 0, 1]]
-    if kind == "mixed":
-        obtuse_corner = dot < 0  # angle > pi/2 at that corner
-        obtuse_face = obtuse_corner.any(axis=1)
-        if obtuse_face.any():
-            qa = 0.125 * dbl[obtuse_face, None]  # A_T / 4
-            vor[obtuse_face] = np.where(obtuse_corner[obtuse_face], 2.0 * qa, qa)
-    return _unscale(_scatter_corners(F, vor, n), 2, e, what)
+    # one compiled pass: cot at corner c is dot_c / (2A); corner c gets
+    # 1/8 (l2[c+1] cot[c+1] + l2[c+2] cot[c+2]), or A_T/2, A_T/4 in obtuse faces (mixed)
+    A = np.zeros(n)
+    if _kernels.vertex_area_sums(V, F, kind == "mixed", A):
+        raise _zero_area_error(_scaled_areas(V, F, 1.0), "the Voronoi area")
+    return _unscale(A, 2, e, what)
 
 
 # --------------------------------------------------------------------------------------

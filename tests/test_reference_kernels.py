@@ -191,6 +191,18 @@ def _kernel_face_quantities(V, F, unit):
 # --------------------------------------------------------------------------------------
 
 @pytest.mark.parametrize("name, V, F", MESHES, ids=IDS)
+@pytest.mark.parametrize("mixed", [False, True])
+def test_vertex_area_sums(name, V, F, mixed):
+    V, F = _c(V, F)
+    out = np.zeros(len(V))
+    bad = _kernels.vertex_area_sums(V, F, mixed, out)
+    want, want_bad = ref.vertex_area_sums(V, F, mixed)
+    assert bad == want_bad
+    assert bad >= ZERO_AREA if "degenerate" in name else bad == 0
+    assert np.array_equal(out, want)
+
+
+@pytest.mark.parametrize("name, V, F", MESHES, ids=IDS)
 @pytest.mark.parametrize("mode", [0, 1, 2])
 def test_vertex_normal_sums(name, V, F, mode):
     V, F = _c(V, F)
