@@ -602,14 +602,15 @@ def check_connectivity(F, n_vertices: int) -> np.ndarray:
     MeshError
         The error :class:`Topology` raises, naming the offending elements.
     """
-    F = as_faces(F, n_vertices)
+    F = _face_array(F)
     n = int(n_vertices)
     flat = F.reshape(-1)
-    with _CHECKED_LOCK:
+    with _CHECKED_LOCK:  # equal to an array checked with n vertices: its indices are in range
         for k, (nk, Fk) in enumerate(_CHECKED):
             if nk == n and Fk.size == flat.size and _kernels.equal_faces(Fk, flat):
                 _CHECKED.insert(0, _CHECKED.pop(k))
                 return F
+    F = as_faces(F, n)
     small = n < 2**31
     corner = np.empty(F.size, dtype=np.int32 if F.size < 2**31 else np.int64)
     defect = _kernels.connectivity_defect(F, n, corner)
