@@ -5,8 +5,11 @@ one array pass at a time (nine gathers, about twenty temporaries) and scatters w
 single-threaded ``bincount``; libigl runs one fused loop. These kernels are that fused
 loop, compiled by Numba: one pass over the faces per quantity, no temporaries. They take
 validated, C-contiguous ``float64`` positions and ``int64`` faces (the public functions in
-:mod:`ddg.geometry` and :mod:`ddg.laplacians` check and convert their input first) and
-release the GIL, so :func:`ddg.geometry._face_quantities` runs them on several threads.
+:mod:`ddg.geometry` and :mod:`ddg.laplacians` check and convert their input first; the
+per-face kernels ``scaled_face_areas`` and ``face_kernel`` check the index range of the
+faces themselves, as they read them) and release the GIL, so
+:func:`ddg.geometry._face_quantities` runs them on several threads. The loops that read
+the corners' rows fetch those of faces a few steps ahead (``_prefetch``).
 
 The formulas are those of the public functions that call them, which document them and
 their equation labels. Compiled code is cached next to this file (or in Numba's user
