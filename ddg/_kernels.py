@@ -5,8 +5,11 @@ one array pass at a time (nine gathers, about twenty temporaries) and scatters w
 single-threaded ``bincount``; libigl runs one fused loop. These kernels are that fused
 loop, compiled by Numba: one pass over the faces per quantity, no temporaries. They take
 validated, C-contiguous ``float64`` positions and ``int64`` faces (the public functions in
-:mod:`ddg.geometry` and :mod:`ddg.laplacians` check and convert their input first) and
-release the GIL, so :func:`ddg.geometry._face_quantities` runs them on several threads.
+:mod:`ddg.geometry` and :mod:`ddg.laplacians` check and convert their input first; the
+per-face kernels ``scaled_face_areas`` and ``face_kernel`` check the index range of the
+faces themselves, as they read them) and release the GIL, so
+:func:`ddg.geometry._face_quantities` runs them on several threads. The loops that read
+the corners' rows fetch those of faces a few steps ahead (``_prefetch``).
 
 The formulas are those of the public functions that call them, which document them and
 their equation labels. Compiled code is cached next to this file (or in Numba's user
@@ -19,6 +22,9 @@ import math
 
 import numba
 import numpy as np
+from llvmlite import ir
+from numba.core import cgutils, types
+from numba.extending import intrinsic
 
 __all__: list[str] = []
 
@@ -33,6 +39,44 @@ def _jit(fn):
         return numba.njit(cache=True, nogil=True)(fn)
     except RuntimeError:  # "cannot cache function ...: no locator available"
         return numba.njit(nogil=True)(fn)
+
+
+@intrinsic
+def _prefetch(typingctx, arr, i):
+    """Ask the processor to fetch the cache line of ``arr[i]`` (row ``i`` of a 2-D array).
+
+    A hint (LLVM's ``prefetch``, for reading and writing, kept in all cache levels), with no
+    effect on any value and no bounds check needed: it never faults. The loops that read
+    or update rows of ``V`` or of a per-vertex output at the corners of the faces wait on
+    one cache miss after another (the vertices of consecutive faces are scattered over
+    memory); fetching the rows of the face ``_AHEAD`` faces on while this one is computed
+    keeps several misses in flight (measured: about twice as fast on meshes of 10^5 faces
+    and more).
+    """
+    def codegen(context, builder, sig, args):
+        aty = sig.args[0]
+        ary = context.make_array(aty)(context, builder, args[0])
+        zero = context.get_constant(types.intp, 0)
+        idx = context.cast(builder, args[1], sig.args[1], types.intp)
+        ptr = cgutils.get_item_pointer2(
+            context, builder, data=ary.data, shape=cgutils.unpack_tuple(builder, ary.shape),
+            strides=cgutils.unpack_tuple(builder, ary.strides), layout=aty.layout,
+            inds=[idx] + [zero] * (aty.ndim - 1), wraparound=False, boundscheck=False)
+        i8p = ir.IntType(8).as_pointer()
+        i32 = ir.IntType(32)
+        fnty = ir.FunctionType(ir.VoidType(), [i8p, i32, i32, i32])
+        fn = cgutils.get_or_insert_function(builder.module, fnty, "llvm.prefetch.p0i8")
+        # rw = 1 (write), locality = 3 (keep), cache type = 1 (data)
+        builder.call(fn, [builder.bitcast(ptr, i8p), ir.Constant(i32, 1), ir.Constant(i32, 3),
+                          ir.Constant(i32, 1)])
+        return context.get_dummy_value()
+
+    if not isinstance(arr, types.Array) or not isinstance(i, types.Integer):
+        return None
+    return types.void(arr, i), codegen
+
+
+_AHEAD = 8  # faces: how far ahead _prefetch fetches the rows of the corners
 
 
 @_jit
@@ -77,12 +121,36 @@ def _edges_and_cross(V, F, f):
 
 
 @_jit
+def _out_of_range(F, f, n):
+    """Whether face ``f`` has a vertex index outside ``0 .. n-1``."""
+    i, j, k = F[f, 0], F[f, 1], F[f, 2]
+    return (i | j | k) < 0 or i >= n or j >= n or k >= n
+
+
+@_jit
 def scaled_face_areas(V, F, lo, hi, scale, out):
     """Faces ``lo:hi``: ``out[f] = scale * 2 A_f`` (for :func:`ddg.face_areas`; the
-    areas-only case of ``face_kernel``)."""
+    areas-only case of ``face_kernel``).
+
+    Returns the number of faces with a vertex index outside ``0 .. len(V) - 1``, which are
+    skipped (``out[f]`` not written): the index check made while the faces are read, so
+    that :func:`ddg.face_areas` needs no pass of its own over ``F`` (checking costs
+    nothing measurable here); the caller raises on any.
+    """
+    n = V.shape[0]
+    bad = 0
     for f in range(lo, hi):
+        g = f + _AHEAD  # see _prefetch
+        if g < hi:
+            _prefetch(V, F[g, 0])
+            _prefetch(V, F[g, 1])
+            _prefetch(V, F[g, 2])
+        if _out_of_range(F, f, n):
+            bad += 1
+            continue
         ax, ay, az, bx, by, bz, nx, ny, nz = _edges_and_cross(V, F, f)
         out[f] = scale * math.sqrt(nx * nx + ny * ny + nz * nz)
+    return bad
 
 
 @_jit
@@ -94,11 +162,24 @@ def face_kernel(V, F, lo, hi, unit, dbl, cross, dots, sqlen):
     rejects); ``dots[f, c]`` = dot product of
     the two edges leaving corner ``c``; ``sqlen[f, c]`` = squared length of the edge
     opposite corner ``c`` (see :func:`ddg.geometry._face_quantities`).
+
+    Returns the number of faces with a vertex index outside ``0 .. len(V) - 1``, which are
+    skipped (nothing written), as in :func:`scaled_face_areas`; the caller raises on any.
     """
     want_cross = cross.shape[0] > 0
     want_dots = dots.shape[0] > 0
     want_sqlen = sqlen.shape[0] > 0
+    n = V.shape[0]
+    bad = 0
     for f in range(lo, hi):
+        g = f + _AHEAD  # see _prefetch
+        if g < hi:
+            _prefetch(V, F[g, 0])
+            _prefetch(V, F[g, 1])
+            _prefetch(V, F[g, 2])
+        if _out_of_range(F, f, n):
+            bad += 1
+            continue
         ax, ay, az, bx, by, bz, nx, ny, nz = _edges_and_cross(V, F, f)
         d = math.sqrt(nx * nx + ny * ny + nz * nz)
         dbl[f] = d
@@ -118,6 +199,7 @@ def face_kernel(V, F, lo, hi, unit, dbl, cross, dots, sqlen):
                 sqlen[f, 0] = ex * ex + ey * ey + ez * ez
                 sqlen[f, 1] = bx * bx + by * by + bz * bz
                 sqlen[f, 2] = ax * ax + ay * ay + az * az
+    return bad
 
 
 @_jit
@@ -131,10 +213,20 @@ def vertex_normal_sums(V, F, mode, out):
     on any.
     """
     bad = 0
-    for f in range(F.shape[0]):
+    hi = F.shape[0]
+    for f in range(hi):
         # written out face by face and corner by corner: through a helper returning the
         # terms and a loop over (corner, weight) pairs this compiles to code about half
         # as fast
+        g = f + _AHEAD  # see _prefetch: the rows of V read and of out updated
+        if g < hi:
+            a, b, c = F[g, 0], F[g, 1], F[g, 2]
+            _prefetch(V, a)
+            _prefetch(V, b)
+            _prefetch(V, c)
+            _prefetch(out, a)
+            _prefetch(out, b)
+            _prefetch(out, c)
         i, j, k = F[f, 0], F[f, 1], F[f, 2]
         xi, yi, zi = V[i, 0], V[i, 1], V[i, 2]
         ax, ay, az = V[j, 0] - xi, V[j, 1] - yi, V[j, 2] - zi
@@ -176,6 +268,62 @@ def vertex_normal_sums(V, F, mode, out):
 
 
 @_jit
+def vertex_area_sums(V, F, mixed, out):
+    """``out[v] += `` the Voronoi (``mixed``: Meyer's mixed) area of every corner at ``v``,
+    for :func:`ddg.vertex_areas`, in one pass over the faces.
+
+    Per face, with ``dots`` and ``sqlen`` of :func:`face_kernel`: ``lc[c] = sqlen[c] *
+    dots[c] / (8 dbl)`` (an eighth of the squared length times the cotangent), corner ``c``
+    gets ``lc[c + 1] + lc[c + 2]``; with ``mixed``, in a face with an obtuse corner
+    (``dots < 0``) it gets ``dbl / 4`` at that corner and ``dbl / 8`` at the others. The
+    terms are added in face order, corner by corner (the order of ``np.bincount``).
+    Returns the number of faces with zero (or non-finite) area, which are skipped; the
+    caller raises on any.
+    """
+    hi = F.shape[0]
+    bad = 0
+    for f in range(hi):
+        g = f + _AHEAD  # see _prefetch
+        if g < hi:
+            _prefetch(V, F[g, 0])
+            _prefetch(V, F[g, 1])
+            _prefetch(V, F[g, 2])
+            _prefetch(out, F[g, 0])
+            _prefetch(out, F[g, 1])
+            _prefetch(out, F[g, 2])
+        i, j, k = F[f, 0], F[f, 1], F[f, 2]
+        xi, yi, zi = V[i, 0], V[i, 1], V[i, 2]
+        ax, ay, az = V[j, 0] - xi, V[j, 1] - yi, V[j, 2] - zi
+        bx, by, bz = V[k, 0] - xi, V[k, 1] - yi, V[k, 2] - zi
+        nx, ny, nz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+        d = math.sqrt(nx * nx + ny * ny + nz * nz)
+        if not d > 0.0:
+            bad += 1
+            continue
+        ex, ey, ez = bx - ax, by - ay, bz - az
+        d0 = ax * bx + ay * by + az * bz
+        d1 = -(ax * ex + ay * ey + az * ez)
+        d2 = bx * ex + by * ey + bz * ez
+        if mixed and (d0 < 0.0 or d1 < 0.0 or d2 < 0.0):
+            qa = 0.125 * d
+            w0 = 2.0 * qa if d0 < 0.0 else qa
+            w1 = 2.0 * qa if d1 < 0.0 else qa
+            w2 = 2.0 * qa if d2 < 0.0 else qa
+        else:
+            d8 = 8.0 * d
+            l0 = (ex * ex + ey * ey + ez * ez) * d0 / d8
+            l1 = (bx * bx + by * by + bz * bz) * d1 / d8
+            l2 = (ax * ax + ay * ay + az * az) * d2 / d8
+            w0 = l1 + l2
+            w1 = l2 + l0
+            w2 = l0 + l1
+        out[i] += w0
+        out[j] += w1
+        out[k] += w2
+    return bad
+
+
+@_jit
 def vertex_normal_terms(V, F, lo, hi, mode, N, W):
     """Faces ``lo:hi`` of :func:`vertex_normal_sums` as separate terms (for threads).
 
@@ -185,6 +333,11 @@ def vertex_normal_terms(V, F, lo, hi, mode, N, W):
     """
     bad = 0
     for f in range(lo, hi):
+        g = f + _AHEAD  # see _prefetch
+        if g < hi:
+            _prefetch(V, F[g, 0])
+            _prefetch(V, F[g, 1])
+            _prefetch(V, F[g, 2])
         i, j, k = F[f, 0], F[f, 1], F[f, 2]  # written out, as in vertex_normal_sums
         xi, yi, zi = V[i, 0], V[i, 1], V[i, 2]
         ax, ay, az = V[j, 0] - xi, V[j, 1] - yi, V[j, 2] - zi
@@ -455,7 +608,7 @@ def connectivity_defect(F, n, corner):
 
 
 @_jit
-def topology_arrays(F, n):
+def topology_arrays(F, n, buffers):
     """The connectivity of :class:`ddg.Topology`, in one sweep over the vertices.
 
     Halfedge ``h = 3 f + c`` runs from ``F[f, (c + 1) % 3]`` to ``F[f, (c + 2) % 3]``. The
@@ -478,6 +631,11 @@ def topology_arrays(F, n):
     unreferenced vertex, 5 a vertex whose fan walk does not reach all its faces. The
     per-edge arrays are views of the first ``n_e`` rows of buffers of ``3 m`` rows (rows
     never written take no memory).
+
+    ``buffers`` are the output and scratch arrays, allocated by the caller
+    (:func:`topology_buffers`): NumPy asks the kernel for huge pages for large arrays,
+    and writing some 70 MB (at 300k faces) into memory allocated here, in pages of 4 kB,
+    took about half the time of the whole construction in page faults.
     """
     m = F.shape[0]
     nh = 3 * m
@@ -485,13 +643,18 @@ def topology_arrays(F, n):
         a, b, c = F[f, 0], F[f, 1], F[f, 2]
         if a == b or b == c or c == a:
             return _no_topology(1)
-    origin = np.empty(nh, dtype=np.int64)
+    origin, corner, edges, efaces, ecorner, flaps, boundary, he_edge, twin, vh, ring_he = buffers
     for f in range(m):
         origin[3 * f], origin[3 * f + 1], origin[3 * f + 2] = F[f, 1], F[f, 2], F[f, 0]
     # corners grouped by vertex: ptr[v + 1] counts, then starts; filling moves it on to
     # the end of v, where v + 1 starts
     ptr = np.zeros(n + 2, dtype=np.int64)
     for f in range(m):
+        g = f + _AHEAD  # see _prefetch
+        if g < m:
+            _prefetch(ptr, F[g, 0] + 2)
+            _prefetch(ptr, F[g, 1] + 2)
+            _prefetch(ptr, F[g, 2] + 2)
         ptr[F[f, 0] + 2] += 1
         ptr[F[f, 1] + 2] += 1
         ptr[F[f, 2] + 2] += 1
@@ -503,24 +666,18 @@ def topology_arrays(F, n):
             unreferenced = True
         most = max(most, d)
         ptr[v + 2] += ptr[v + 1]
-    corner = np.empty(nh, dtype=np.int64)
     for f in range(m):
+        g = f + _AHEAD
+        if g < m:
+            _prefetch(ptr, F[g, 0] + 1)
+            _prefetch(ptr, F[g, 1] + 1)
+            _prefetch(ptr, F[g, 2] + 1)
         for c in range(3):
             v = F[f, c]
             p = ptr[v + 1]
             corner[p] = 3 * f + c
             ptr[v + 1] = p + 1
     ptr = ptr[:n + 1]
-    # outputs; per-edge buffers for at most 3 m edges
-    edges = np.empty((nh, 2), dtype=np.int64)
-    efaces = np.empty((nh, 2), dtype=np.int64)
-    ecorner = np.empty((nh, 2), dtype=np.int64)
-    flaps = np.empty((nh, 4), dtype=np.int64)
-    boundary = np.empty(nh, dtype=np.bool_)
-    he_edge = np.empty(nh, dtype=np.int64)
-    twin = np.empty(nh, dtype=np.int64)
-    vh = np.empty(n, dtype=np.int64)
-    ring_he = np.empty(nh, dtype=np.int64)
     # per-vertex buffers: corner p has face fc[p], corner index cc[p], tip t[p], origin
     # o[p]; key[] holds (w, p, incoming) packed, sorted by w
     fc = np.empty(most, dtype=np.int64)
@@ -543,6 +700,12 @@ def topology_arrays(F, n):
         d = ptr[v + 1] - s
         if d == 0:
             continue
+        if v + 2 < n:  # see _prefetch: the faces, halfedge entries of the vertex after next
+            for q in range(ptr[v + 2], ptr[v + 3]):
+                f3 = corner[q] - corner[q] % 3
+                _prefetch(F, f3 // 3)
+                _prefetch(he_edge, f3)
+                _prefetch(twin, f3)
         for p in range(d):
             h = corner[s + p]
             f = h // 3
@@ -651,6 +814,19 @@ def topology_arrays(F, n):
         return _no_topology(5)
     return (0, edges[:n_e], he_edge, efaces[:n_e], flaps[:n_e], ecorner[:n_e], boundary[:n_e],
             origin, twin, vh, ptr, ring_he)
+
+
+def topology_buffers(m, n):
+    """The ``buffers`` of :func:`topology_arrays` for ``m`` faces and ``n`` vertices:
+    ``(origin, corner, edges, edge_faces, edge_flap_corners, edge_flaps, is_boundary_edge,
+    halfedge_edge, halfedge_twin, vertex_halfedge, ring_he)``, the per-edge ones with
+    ``3 m`` rows (at most one edge per halfedge), all uninitialized."""
+    nh = 3 * m
+    i8 = np.int64
+    return (np.empty(nh, dtype=i8), np.empty(nh, dtype=i8), np.empty((nh, 2), dtype=i8),
+            np.empty((nh, 2), dtype=i8), np.empty((nh, 2), dtype=i8), np.empty((nh, 4), dtype=i8),
+            np.empty(nh, dtype=np.bool_), np.empty(nh, dtype=i8), np.empty(nh, dtype=i8),
+            np.empty(n, dtype=i8), np.empty(nh, dtype=i8))
 
 
 @_jit

@@ -142,6 +142,29 @@ def test_scaled_face_areas(name, V, F):
         assert np.array_equal(out, ref.scaled_face_areas(V, F, scale))
 
 
+def test_face_kernels_skip_and_count_faces_with_indices_out_of_range():
+    V, F = _c(*ddg.icosphere(2))
+    m, n = len(F), len(V)
+    G = F.copy()
+    G[[3, 40], 1] = n  # one past the end
+    G[41, 2] = -1
+    G[77] = [-5, n + 3, 2]
+    bad = [3, 40, 41, 77]
+    good = np.setdiff1d(np.arange(m), bad)
+    out = np.full(m, -1.0)
+    assert _kernels.scaled_face_areas(V, G, 0, m, 0.5, out) == 4
+    assert (out[bad] == -1.0).all()  # skipped: not written
+    assert np.array_equal(out[good], ref.scaled_face_areas(V, F, 0.5)[good])
+    arrays = np.full(m, -1.0), np.full((m, 3), -1.0), np.full((m, 3), -1.0), np.full((m, 3), -1.0)
+    assert _kernels.face_kernel(V, G, 0, m // 2, True, *arrays) + \
+        _kernels.face_kernel(V, G, m // 2, m, True, *arrays) == 4
+    for got, want in zip(arrays, ref.face_kernel(V, F, True)):
+        assert (got[bad] == -1.0).all()
+        assert np.array_equal(got[good], want[good])
+    assert _kernels.scaled_face_areas(V, F, 0, m, 0.5, out) == 0
+    assert _kernels.face_kernel(V, F, 0, m, True, *arrays) == 0
+
+
 def test_degenerate_faces_have_the_values_the_kernel_defines():
     V, F = _c(*_with_degenerate_faces(*ddg.icosphere(1)))
     dbl, unit, dots, sqlen = ref.face_kernel(V, F, unit=True)
@@ -166,6 +189,18 @@ def _kernel_face_quantities(V, F, unit):
 # --------------------------------------------------------------------------------------
 # vertex normals
 # --------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("name, V, F", MESHES, ids=IDS)
+@pytest.mark.parametrize("mixed", [False, True])
+def test_vertex_area_sums(name, V, F, mixed):
+    V, F = _c(V, F)
+    out = np.zeros(len(V))
+    bad = _kernels.vertex_area_sums(V, F, mixed, out)
+    want, want_bad = ref.vertex_area_sums(V, F, mixed)
+    assert bad == want_bad
+    assert bad >= ZERO_AREA if "degenerate" in name else bad == 0
+    assert np.array_equal(out, want)
+
 
 @pytest.mark.parametrize("name, V, F", MESHES, ids=IDS)
 @pytest.mark.parametrize("mode", [0, 1, 2])
@@ -296,7 +331,7 @@ _TOPOLOGY_MESHES = [mesh for mesh in UNIT_SCALE] + [("icosphere5", *ddg.icospher
 @pytest.mark.parametrize("name, V, F", _TOPOLOGY_MESHES, ids=[m[0] for m in _TOPOLOGY_MESHES])
 def test_topology_arrays(name, V, F):
     F = np.ascontiguousarray(F, dtype=np.int64)
-    got = _kernels.topology_arrays(F, len(V))
+    got = _kernels.topology_arrays(F, len(V), _kernels.topology_buffers(len(F), len(V)))
     want = ref.topology_arrays(F, len(V))
     assert got[0] == want[0] == 0
     for a, b in zip(got[1:], want[1:]):
@@ -330,7 +365,7 @@ def test_topology_arrays_on_damaged_meshes(name, V, F):
             G[rng.integers(0, len(G))] = G[rng.integers(0, len(G)), [0, 0, 1]] if trial % 10 == 4 else G[0]
         G = np.ascontiguousarray(G)
         code = ref.topology_arrays(G, size)[0]
-        assert _kernels.topology_arrays(G, size)[0] == code, (trial, kind)
+        assert _kernels.topology_arrays(G, size, _kernels.topology_buffers(len(G), size))[0] == code, (trial, kind)
         seen.add(code)
     assert len(seen) >= 3, seen
 
