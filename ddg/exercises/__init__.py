@@ -130,6 +130,7 @@ def _load_all() -> None:
         laplace,
         meshes,
         normals,
+        shells,
         surfaces,
         warmup,
     )
@@ -140,7 +141,7 @@ _BOOK_ORDER = ("How to use this book", "Notation and conventions", "Triangle mes
                "Normals and local averaging", "Functions on meshes and their gradients",
                "The Laplace–Beltrami operator", "Smooth surfaces", "Discrete curvatures",
                "Convergence of discrete geometry", "Elasticity and plate models",
-               "Γ-convergence and thin limits")
+               "Γ-convergence and thin limits", "Discrete shells")
 
 
 def list_exercises() -> list[tuple[str, str, str]]:
