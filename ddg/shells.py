@@ -72,6 +72,8 @@ __all__ = [
     "membrane_energy",
     "shape_operator_bending_energy",
     "shell_energy",
+    "solve_static_shell",
+    "StaticShellResult",
 ]
 
 #: The names ``derivatives=`` accepts, in this order in every returned dict.
@@ -1424,3 +1426,383 @@ def shape_operator_bending_energy(V_ref, V_def, F, alpha=0.0, beta=1.0, *, deriv
             grad += _vertex_sum(n, dfm["flaps"], k_e[:, None, None] * dfm["dtheta"])
         out["grad2"] = grad
     return out
+
+
+# --------------------------------------------------------------------------------------
+# static equilibrium of a shell under prescribed positions and loads
+# --------------------------------------------------------------------------------------
+
+from dataclasses import dataclass, field  # noqa: E402
+
+
+@dataclass
+class StaticShellResult:
+    """What :func:`solve_static_shell` returns.
+
+    Attributes
+    ----------
+    V : ndarray, shape (n, 3)
+        The deformed shell at the last load step taken (the fixed vertices at their
+        prescribed positions exactly).
+    energy : float
+        Total energy ``membrane + bending + external`` at ``V``.
+    membrane : float
+        :math:`W_{\\mathrm{mem}}[S, \\tilde S]` at ``V``.
+    bending : float
+        The bending term :math:`\\gamma\\,W_{\\mathrm{bend}}^{DS}[S, \\tilde S]` (with its
+        weight :math:`\\gamma`) at ``V``.
+    external : float
+        The potential of the loads at ``V`` (at the load ``t`` of the last step taken).
+    converged : bool
+        Whether every load step was taken and every Newton solve converged.
+    history : list of NewtonResult
+        One :class:`~ddg.solvers.NewtonResult` per load step taken (its ``history`` holds
+        the :class:`~ddg.solvers.NewtonRecord` of every iteration).
+    shifts_used : int
+        Newton steps, over all load steps, whose Hessian was shifted (modified Cholesky).
+    ts : ndarray
+        The loads :math:`t` of the load steps taken.
+    message : str
+        Why the last solve stopped.
+    """
+
+    V: np.ndarray
+    energy: float
+    membrane: float
+    bending: float
+    external: float
+    converged: bool
+    history: list = field(default_factory=list)
+    shifts_used: int = 0
+    ts: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    message: str = ""
+
+
+def _fixed_indices(fixed, n):
+    """Indices of the fixed vertices, in the order given (ascending for a mask)."""
+    if fixed is None:
+        return np.zeros(0, dtype=np.int64)
+    arr = np.asarray(fixed)
+    if arr.dtype == bool:
+        if arr.shape != (n,):
+            raise ValueError(f"fixed as a boolean mask must have shape ({n},), got {arr.shape}")
+        return np.flatnonzero(arr)
+    if arr.size == 0:
+        return np.zeros(0, dtype=np.int64)
+    if arr.ndim != 1 or not np.issubdtype(arr.dtype, np.integer):
+        raise ValueError("fixed must be a boolean mask of shape (n,) or a 1-d array of vertex "
+                         f"indices, got dtype {arr.dtype} and shape {arr.shape}")
+    idx = arr.astype(np.int64)
+    if idx.min() < 0 or idx.max() >= n:
+        raise ValueError(f"fixed vertex indices must lie in [0, {n}), got range "
+                         f"[{idx.min()}, {idx.max()}]")
+    if np.unique(idx).size != idx.size:
+        raise ValueError("fixed vertex indices must not repeat")
+    return idx
+
+
+def _positions(P, k, what):
+    try:
+        P = np.array(P, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"{what} must be an array of numbers of shape ({k}, 3)") from None
+    if P.shape != (k, 3):
+        raise ValueError(f"{what} must have shape ({k}, 3) (one row per fixed vertex), got {P.shape}")
+    if not np.all(np.isfinite(P)):
+        raise ValueError(f"{what} has non-finite entries")
+    return P
+
+
+def _load_vector(X, topo, gravity, point_loads):
+    """``b`` ``(n, 3)`` with the external potential ``-b . V`` (gravity on the lumped masses
+    plus the point forces)."""
+    n = topo.n_vertices
+    b = np.zeros((n, 3))
+    if gravity is not None:
+        try:
+            g = np.array(gravity, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise ValueError(f"gravity must be a 3-vector of numbers, got {gravity!r}") from None
+        if g.shape != (3,):
+            raise ValueError(f"gravity must be a 3-vector, got shape {g.shape}")
+        if not np.all(np.isfinite(g)):
+            raise ValueError("gravity has non-finite entries")
+        from .geometry import vertex_areas
+
+        b += vertex_areas(X, topo, kind="barycentric")[:, None] * g[None, :]
+    if point_loads is not None:
+        try:
+            idx, forces = point_loads
+        except (TypeError, ValueError):
+            raise ValueError("point_loads must be a pair (indices (k,), forces (k, 3))") from None
+        idx = np.asarray(idx)
+        if idx.ndim == 0:
+            idx = idx.reshape(1)
+        if idx.ndim != 1 or (idx.size and not np.issubdtype(idx.dtype, np.integer)):
+            raise ValueError(f"point_loads indices must be a 1-d integer array, got dtype "
+                             f"{idx.dtype} and shape {idx.shape}")
+        idx = idx.astype(np.int64)
+        if idx.size and (idx.min() < 0 or idx.max() >= n):
+            raise ValueError(f"point_loads indices must lie in [0, {n})")
+        f = np.asarray(forces, dtype=np.float64) if not isinstance(forces, str) else None
+        if f is None or f.size != 3 * idx.size:
+            raise ValueError(f"point_loads forces must have shape ({idx.size}, 3)")
+        f = f.reshape(idx.size, 3)
+        if not np.all(np.isfinite(f)):
+            raise ValueError("point_loads forces have non-finite entries")
+        np.add.at(b, idx, f)
+    return b
+
+
+_STALL = 1e-4        # a backtracking step with |g| below this times |g_0|: rounding stalls Armijo
+_POLISH_STEPS = 3
+
+
+def _newton_with_polish(fun, z, t, callback, verbose, options):
+    """:func:`ddg.solvers.minimize_newton` on ``fun``, finished by full Newton steps if the
+    line search stalls on the rounding error of the energy (see :func:`solve_static_shell`)."""
+    from dataclasses import replace
+
+    from .solvers import NewtonResult, minimize_newton
+
+    state = {"g0": None, "stalled": False, "user": False}
+
+    def watch(rec):
+        if rec.iteration == 0:
+            state["g0"] = rec.grad_norm
+        if callback is not None and callback(t, rec):
+            state["user"] = True
+            return True
+        if rec.iteration > 0 and rec.step_length < 1.0 and rec.grad_norm <= _STALL * state["g0"]:
+            state["stalled"] = True
+            return True
+        return False
+
+    res = minimize_newton(fun, z, callback=watch, verbose=verbose, **options)
+    if res.converged or state["user"] or not state["stalled"]:
+        return res
+    target = max(options["atol"], options["tol"] * state["g0"])
+    polish = minimize_newton(fun, res.x, tol=0.0, atol=target, max_iter=_POLISH_STEPS,
+                             line_search="none", backend=options["backend"])
+    records = list(res.history)
+    for rec in polish.history[1:]:
+        rec = replace(rec, iteration=rec.iteration + res.iterations)
+        records.append(rec)
+        if verbose:
+            print(rec.line(), flush=True)
+        if callback is not None:
+            callback(t, rec)
+    if polish.converged and np.isfinite(polish.energy):
+        return NewtonResult(x=polish.x, energy=polish.energy, grad_norm=polish.grad_norm,
+                            converged=True, iterations=res.iterations + polish.iterations,
+                            message="converged (finished by full Newton steps: the energy "
+                                    "decrease fell below its rounding error)",
+                            history=records)
+    return NewtonResult(x=res.x, energy=res.energy, grad_norm=res.grad_norm, converged=False,
+                        iterations=res.iterations, message="the line search stalled on the "
+                        "rounding error of the energy and full Newton steps did not converge",
+                        history=list(res.history))
+
+
+def solve_static_shell(V_ref, F, *, V_init=None, fixed=None, prescribed=None, gravity=None,
+                       point_loads=None, mu=1.0, lam=1.0, gamma=1e-3, load_steps: int = 1,
+                       tol: float = 1e-8, atol: float = 1e-12, max_iter: int = 100,
+                       backend: str = "auto", callback=None, verbose: bool = False,
+                       ) -> StaticShellResult:
+    r"""Static equilibrium of a discrete shell: minimize :math:`W[S, \tilde S]` plus the
+    potential of the loads over the free vertices of :math:`\tilde S`.
+
+    .. math::
+        \tilde S^* = \operatorname*{arg\,min}_{\tilde S}\; W_{\mathrm{mem}}[S, \tilde S]
+        + \gamma\,W_{\mathrm{bend}}^{DS}[S, \tilde S]
+        - t\sum_v m_v\,g\cdot\tilde x_v - t\sum_{i} f_i\cdot\tilde x_{v_i},
+        \qquad \tilde x_v = p_v(t)\ \text{for the fixed vertices},
+
+    with :func:`shell_energy` as :math:`W`, by :func:`ddg.solvers.minimize_newton` (Newton
+    with a modified Cholesky, so that an indefinite :math:`\partial_2^2 W` gives a downhill
+    step, and Armijo backtracking), over the load steps
+    :math:`t = 1/K, 2/K, \dots, 1` of :func:`ddg.solvers.continuation` (``K = load_steps``),
+    each started from the solution of the previous one.
+
+    Parameters
+    ----------
+    V_ref : (n, 3) array_like
+        The reference (undeformed) shell :math:`S`.
+    F : (m, 3) int array_like or Topology
+        Faces; a :class:`~ddg.Topology` keeps the Hessian pattern cached between calls.
+    V_init : (n, 3) array_like, optional
+        Starting guess of the deformed shell (default ``V_ref``); its energy must be finite.
+    fixed : array_like, optional
+        The fixed vertices: a boolean mask of shape ``(n,)`` or an array of distinct vertex
+        indices. Default: none (a free shell, whose Hessian is singular along the rigid
+        motions; the shift handles that, but without loads there is nothing to solve).
+    prescribed : (k, 3) array_like or callable, optional
+        Positions of the ``k`` fixed vertices (rows in the order of ``fixed``; ascending
+        for a mask) at :math:`t = 1`, interpolated linearly from their ``V_init`` positions
+        over the load steps; or a callable ``t -> (k, 3)`` array giving them at every load
+        step. Default: their ``V_init`` positions.
+    gravity : (3,) array_like, optional
+        Acceleration :math:`g`: the potential :math:`-\sum_v m_v\,g\cdot\tilde x_v` with
+        :math:`m_v` the lumped (barycentric, a third of the incident faces) vertex area of
+        the *reference* shell times a density of 1 (a mass per unit reference area).
+    point_loads : (indices (k,), forces (k, 3)), optional
+        Forces :math:`f_i` at vertices :math:`v_i`: the potential :math:`-\sum_i f_i\cdot
+        \tilde x_{v_i}` (repeated indices add up).
+    mu, lam, gamma : float
+        Moduli and bending weight of :func:`shell_energy`.
+    load_steps : int
+        Number :math:`K \ge 1` of load steps; loads are scaled by :math:`t`.
+    tol, atol, max_iter, backend
+        Of :func:`ddg.solvers.minimize_newton`, for every load step (the gradient test is
+        relative to the gradient at the start of the step).
+    callback : callable, optional
+        ``callback(t, record)`` with every :class:`~ddg.solvers.NewtonRecord`; returning True
+        stops that load step (and the stepping).
+    verbose : bool
+        Print every load step and the solver's line of every iteration.
+
+    Returns
+    -------
+    StaticShellResult
+        ``V``, ``energy`` (= ``membrane + bending + external``), its parts, ``converged``,
+        ``history`` (one ``NewtonResult`` per load step), ``shifts_used``, ``ts``, ``message``.
+
+    Raises
+    ------
+    MeshError
+        Bad mesh or positions, zero-area reference faces.
+    ValueError
+        Bad ``fixed`` (shape, dtype, range, repeats), ``prescribed`` of the wrong shape or
+        not finite (also when the callable returns such), ``prescribed`` without ``fixed``,
+        bad or non-finite loads, bad moduli, ``load_steps`` not a positive integer, the
+        solver's bad options, or a starting point of infinite energy.
+
+    Notes
+    -----
+    The unknowns are the coordinates of the free vertices only; the fixed ones are set to
+    their prescribed positions at each load step, which is why the load steps are run here
+    rather than by :func:`ddg.solvers.continuation` (which keeps fixed variables where they
+    start); they print and stop as it does.
+
+    Near the minimum the Armijo test compares energies whose difference falls below their
+    rounding error (the membrane density cancels to ~1e-16 per face), so a tight ``tol`` can
+    stall the line search with the gradient already tiny. When a step backtracks although
+    the gradient is below ``1e-4`` times its starting value, up to three full Newton steps
+    (``line_search="none"``, still with the modified Cholesky) finish the solve on the
+    gradient test; their records are appended to the same history. A trial point of the line search with a
+    collapsed (zero-area) face has energy :math:`+\infty` and is backtracked from. The
+    stepping stops after the first load step that does not converge.
+
+    Examples
+    --------
+    >>> import numpy as np, ddg
+    >>> V, F = ddg.grid(8, 2, size=(1.0, 0.25))
+    >>> res = ddg.shells.solve_static_shell(V, F, fixed=V[:, 0] < 0.2,
+    ...                                     gravity=[0, 0, -1e-3])
+    >>> res.converged, bool(res.V[:, 2].min() < 0), bool(res.energy < 0)
+    (True, True, True)
+    """
+    mu, lam = _check_moduli(mu, lam)
+    gamma = _positive_scalar(gamma, "gamma", allow_zero=True)
+    X, Y0, topo = _shells(V_ref, V_ref if V_init is None else V_init, F)
+    n = topo.n_vertices
+    if isinstance(load_steps, bool) or not isinstance(load_steps, (int, np.integer)) or load_steps < 1:
+        raise ValueError(f"load_steps must be an integer >= 1, got {load_steps!r}")
+    if callback is not None and not callable(callback):
+        raise ValueError("callback must be callable")
+    fidx = _fixed_indices(fixed, n)
+    k = fidx.size
+    if prescribed is not None and k == 0:
+        raise ValueError("prescribed positions need fixed vertices")
+    start = Y0[fidx]
+    if prescribed is None:
+        target = None
+    elif callable(prescribed):
+        target = None
+    else:
+        target = _positions(prescribed, k, "prescribed")
+
+    def fixed_at(t):
+        if callable(prescribed):
+            return _positions(prescribed(t), k, f"prescribed({t:g})")
+        if target is None:
+            return start
+        return (1.0 - t) * start + t * target
+
+    b = _load_vector(X, topo, gravity, point_loads).reshape(-1)
+    is_free = np.ones(n, dtype=bool)
+    is_free[fidx] = False
+    dofs = (3 * np.flatnonzero(is_free)[:, None] + np.arange(3)).reshape(-1)
+    nz = dofs.size
+    ts = np.arange(1, load_steps + 1) / load_steps
+    cache = {}
+
+    def full(z, t):
+        if t not in cache:
+            cache.clear()
+            cache[t] = fixed_at(t)
+        Y = Y0.copy()
+        Y.reshape(-1)[dofs] = z
+        Y[fidx] = cache[t]
+        return Y
+
+    def external(Y, t):
+        return -t * float(b @ Y.reshape(-1))
+
+    def fun_t(z, need, t):
+        Y = full(z, t)
+        if need == 0:
+            return shell_energy(X, Y, topo, mu, lam, gamma) + external(Y, t), None, None
+        names = ("value", "grad2", "hess22") if need == 2 else ("value", "grad2")
+        try:
+            out = shell_energy(X, Y, topo, mu, lam, gamma, derivatives=names)
+        except ValueError:   # derivatives refused on a collapsed face: outside the domain
+            out = {"value": np.inf}
+        if not np.isfinite(out["value"]):
+            return np.inf, np.full(nz, np.nan), sp.csr_matrix((nz, nz))
+        g = out["grad2"].reshape(-1)[dofs] - t * b[dofs]
+        H = out["hess22"][dofs][:, dofs] if need == 2 else None
+        return out["value"] + external(Y, t), g, H
+
+    history = []
+    if nz == 0:   # nothing moves: every load step is an evaluation
+        from .solvers import NewtonRecord, NewtonResult
+
+        for t in ts:
+            e = fun_t(np.zeros(0), 0, float(t))[0]
+            history.append(NewtonResult(x=np.zeros(0), energy=e, grad_norm=0.0, converged=True,
+                                        iterations=0, message="no free variables",
+                                        history=[NewtonRecord(0, e, 0.0, 0.0, 0.0, np.nan, "", 0)]))
+        if verbose:
+            print(f"no free vertices: {load_steps} load step(s) evaluated", flush=True)
+    else:
+        z0 = Y0.reshape(-1)[dofs]
+        if not np.isfinite(fun_t(z0, 0, float(ts[0]))[0]):
+            raise ValueError("the energy at the starting point (V_init with the prescribed "
+                             "positions of the first load step) is not finite")
+        options = dict(tol=tol, atol=atol, max_iter=max_iter, backend=backend)
+        z = z0
+        for step, t in enumerate(ts):
+            t = float(t)
+            if verbose:
+                print(f"load step {step + 1}/{ts.size}: t = {t:.6g}", flush=True)
+            res = _newton_with_polish(lambda z, need, t=t: fun_t(z, need, t), z, t, callback,
+                                      verbose, options)
+            history.append(res)
+            z = res.x
+            if not res.converged:
+                if verbose:
+                    print(f"load step {step + 1} did not converge ({res.message}): stopping",
+                          flush=True)
+                break
+    t_last = float(ts[len(history) - 1])
+    z = history[-1].x
+    Y = full(z, t_last) if nz else full(np.zeros(0), t_last)
+    mem = membrane_energy(X, Y, topo, mu, lam)
+    bend = gamma * bending_energy(X, Y, topo) if gamma else 0.0
+    ext = external(Y, t_last)
+    return StaticShellResult(
+        V=Y, energy=float(mem + bend + ext), membrane=float(mem), bending=float(bend),
+        external=float(ext), converged=bool(len(history) == load_steps and all(r.converged for r in history)),
+        history=list(history), shifts_used=int(sum(r.shifts_used for r in history)),
+        ts=ts[:len(history)].copy(), message=history[-1].message)

@@ -400,3 +400,208 @@ def test_shape_operator_energy_identities():
     Yc[F[0, 1]] = Yc[F[0, 0]]
     with pytest.raises(ddg.MeshError, match="zero-area"):
         E(X, Yc, F)
+
+
+# --------------------------------------------------------------------------------------
+# static equilibrium: solve_static_shell
+# --------------------------------------------------------------------------------------
+
+def _free_block_positive_definite(V_ref, V, F, fixed, **kw):
+    H = shells.shell_energy(V_ref, V, F, derivatives="hess22", **kw)["hess22"]
+    dofs = (3 * np.flatnonzero(~fixed)[:, None] + np.arange(3)).reshape(-1)
+    return ddg.solvers.SparseCholesky(H[dofs][:, dofs]).positive_definite
+
+
+def test_static_all_fixed_is_unchanged_and_free_rest_stays_at_rest():
+    X, Y, F = CONFIGS["flat_to_bent"]
+    for fixed in (np.ones(len(X), bool), np.arange(len(X))[::-1]):
+        res = shells.solve_static_shell(X, F, V_init=Y, fixed=fixed, load_steps=2)
+        assert np.array_equal(res.V, Y)
+        assert res.converged and len(res.history) == 2 and res.shifts_used == 0
+        assert res.energy == pytest.approx(shells.shell_energy(X, Y, F))
+        assert res.energy == pytest.approx(res.membrane + res.bending) and res.external == 0.0
+    V, F = ddg.grid(4, 3)
+    res = shells.solve_static_shell(V, F)
+    assert res.converged and res.history[0].iterations <= 1
+    assert abs(res.energy) < 1e-14 and np.max(np.abs(res.V - V)) < 1e-12
+
+
+def test_static_rigid_motion_of_the_boundary():
+    V, F = ddg.grid(6, 6)
+    boundary = np.isclose(V[:, 0], 0) | np.isclose(V[:, 0], 1) | np.isclose(V[:, 1], 0) | np.isclose(V[:, 1], 1)
+    R = random_rotation(np.random.default_rng(3))
+    moved = V @ R.T + [0.2, -0.1, 0.3]
+    res = shells.solve_static_shell(V, F, fixed=boundary, prescribed=moved[boundary], tol=1e-11)
+    assert res.converged
+    assert abs(res.energy) < 1e-12
+    assert np.max(np.abs(res.V - moved)) < 1e-10
+    # the same in three load steps (boundary interpolated linearly: compressed on the way)
+    res = shells.solve_static_shell(V, F, fixed=np.flatnonzero(boundary), prescribed=moved[boundary],
+                                    load_steps=3)
+    assert res.converged and len(res.history) == 3 and np.allclose(res.ts, [1 / 3, 2 / 3, 1])
+    assert np.max(np.abs(res.V - moved)) < 1e-8
+
+
+def test_static_cantilever_under_gravity_is_linear_for_small_loads():
+    V, F = ddg.grid(16, 3, size=(1.0, 0.2))
+    clamp = V[:, 0] < 1.5 / 16                     # two rows of vertices
+    tip = np.isclose(V[:, 0], 1.0)
+    deflection, results = [], []
+    for g in (1e-3, 5e-4):
+        res = shells.solve_static_shell(V, F, fixed=clamp, gravity=[0.0, 0.0, -g], tol=1e-10)
+        assert res.converged
+        E = [rec.energy for rec in res.history[0].history]
+        assert len(E) >= 2 and np.all(np.diff(E) <= 0)
+        assert np.array_equal(res.V[clamp], V[clamp])
+        deflection.append(-res.V[tip, 2].mean())
+        results.append(res)
+    assert deflection[0] > 0 and deflection[1] > 0            # in the load direction
+    assert deflection[0] / deflection[1] == pytest.approx(2.0, rel=0.05)
+    # the potential of gravity: -sum m_v g.x_v, m_v the barycentric reference areas
+    m = ddg.vertex_areas(V, F, kind="barycentric")
+    res = results[0]
+    assert res.external == pytest.approx(1e-3 * np.sum(m * res.V[:, 2]))
+    assert res.energy == pytest.approx(res.membrane + res.bending + res.external)
+    assert res.energy < 0
+    # point loads: -sum f.x, repeated indices add up
+    idx = np.flatnonzero(tip)
+    f = np.tile([0.0, 0.0, -1e-5], (idx.size, 1))
+    one = shells.solve_static_shell(V, F, fixed=clamp, point_loads=(idx, f))
+    two = shells.solve_static_shell(V, F, fixed=clamp,
+                                    point_loads=(np.concatenate([idx, idx]), np.vstack([f, f]) / 2))
+    assert one.converged and -one.V[tip, 2].mean() > 0
+    assert np.allclose(one.V, two.V, atol=1e-12)
+    assert one.external == pytest.approx(-np.sum(f * one.V[idx]))
+
+
+def test_static_modified_cholesky_from_a_buckled_guess():
+    V, F = ddg.grid(12, 3, size=(1.0, 0.25))
+    clamp = V[:, 0] < 1.5 / 12
+    guess = V.copy()
+    guess[:, 0] *= 0.6                              # compressed to 60 % ...
+    guess[:, 2] = 0.05 * np.sin(3 * np.pi * V[:, 0])  # ... and buckled
+    guess[clamp] = V[clamp]
+    assert not _free_block_positive_definite(V, guess, F, clamp)
+    res = shells.solve_static_shell(V, F, V_init=guess, fixed=clamp)
+    assert res.converged and res.shifts_used > 0
+    assert any(rec.shift > 0 for rec in res.history[0].history[1:])
+    assert _free_block_positive_definite(V, res.V, F, clamp)
+    assert abs(res.energy) < 1e-10 and np.max(np.abs(res.V - V)) < 1e-6   # back at rest
+
+
+def test_static_rolling_a_plate_in_load_steps(capsys):
+    L, phi = 1.0, np.pi / 2
+    V, F = ddg.grid(16, 4, size=(L, 0.25))
+    column = np.isclose(V[:, 0], 0.0)
+    edge = np.isclose(V[:, 0], L)
+    fidx = np.concatenate([np.flatnonzero(column), np.flatnonzero(edge)])
+    on_edge = edge[fidx]
+
+    def arc(t):                                       # the edge on an arc of angle t phi
+        P = V[fidx].copy()
+        R = L / (t * phi)
+        P[on_edge, 0] = R * np.sin(t * phi)
+        P[on_edge, 2] = R * (1 - np.cos(t * phi))
+        return P
+
+    seen = []
+    res = shells.solve_static_shell(V, F, fixed=fidx, prescribed=arc, load_steps=4, verbose=True,
+                                    callback=lambda t, rec: seen.append(t))
+    assert res.converged and len(res.history) == 4
+    assert all(h.converged for h in res.history)
+    assert np.array_equal(res.V[fidx], arc(1.0))
+    assert res.membrane > 0 and res.bending > 0 and res.external == 0.0
+    assert sorted(set(seen)) == [0.25, 0.5, 0.75, 1.0]
+    out = capsys.readouterr().out
+    for k in range(1, 5):
+        assert f"load step {k}/4" in out
+    assert out.count("energy") == 4                    # one solver header per load step
+    assert res.shifts_used == sum(h.shifts_used for h in res.history)
+
+
+def test_static_backtracks_from_infinite_energy(monkeypatch):
+    V, F = ddg.grid(8, 2, size=(1.0, 0.25))
+    clamp = V[:, 0] < 0.2
+    plain = shells.solve_static_shell(V, F, fixed=clamp, gravity=[0, 0, -1e-3])
+    energy = shells.shell_energy
+    calls = {"inf": 0, "value": 0}
+
+    def collapsing(X, Y, Fc, *args, derivatives=None, **kw):
+        # after the check of the start, the first two trial points "collapse a face"
+        if derivatives is None:
+            calls["value"] += 1
+            if calls["value"] in (2, 3):
+                calls["inf"] += 1
+                return np.inf
+        return energy(X, Y, Fc, *args, derivatives=derivatives, **kw)
+
+    monkeypatch.setattr(shells, "shell_energy", collapsing)
+    res = shells.solve_static_shell(V, F, fixed=clamp, gravity=[0, 0, -1e-3])
+    assert calls["inf"] == 2
+    assert res.converged and res.history[0].history[1].step_length == 0.25
+    assert np.allclose(res.V, plain.V, atol=1e-9)
+
+
+def test_static_bad_input():
+    V, F = ddg.grid(4, 2)
+    n = len(V)
+    solve = shells.solve_static_shell
+    fixed = V[:, 0] == 0
+    k = int(fixed.sum())
+    bad = [
+        dict(fixed=np.ones(n - 1, bool)),                    # mask of the wrong shape
+        dict(fixed=np.ones((n, 1), bool)),
+        dict(fixed=[0.0, 1.0]),                              # neither mask nor indices
+        dict(fixed=[0, n]),                                  # out of range
+        dict(fixed=[0, 0]),                                  # repeated
+        dict(fixed=fixed, prescribed=np.zeros((k + 1, 3))),  # wrong shape
+        dict(fixed=fixed, prescribed=np.zeros((k, 2))),
+        dict(fixed=fixed, prescribed=np.full((k, 3), np.nan)),
+        dict(fixed=fixed, prescribed=lambda t: np.zeros((k - 1, 3))),
+        dict(prescribed=np.zeros((k, 3))),                   # prescribed without fixed
+        dict(fixed=fixed, gravity=[0, 0, np.inf]),           # non-finite loads
+        dict(fixed=fixed, gravity=[0, 1]),
+        dict(fixed=fixed, point_loads=([1], [[0, np.nan, 0]])),
+        dict(fixed=fixed, point_loads=([1, 2], [[0, 0, 1]])),
+        dict(fixed=fixed, point_loads=([n], [[0, 0, 1]])),
+        dict(fixed=fixed, point_loads=[1, 2, 3]),
+        dict(fixed=fixed, load_steps=0),
+        dict(fixed=fixed, load_steps=1.5),
+        dict(fixed=fixed, mu=-1.0),
+        dict(fixed=fixed, gamma=np.nan),
+        dict(fixed=fixed, tol=-1.0),
+        dict(fixed=fixed, max_iter=-1),
+        dict(fixed=fixed, backend="nope"),
+        dict(fixed=fixed, callback=3),
+    ]
+    for kw in bad:
+        with pytest.raises(ValueError):
+            solve(V, F, **kw)
+    with pytest.raises(ddg.MeshError):
+        solve(V, F, V_init=V[:-1])
+    collapsed = V.copy()
+    collapsed[:] = 0.0                                       # every face of zero area: W = inf
+    with pytest.raises(ValueError, match="not finite"):
+        solve(V, F, V_init=collapsed, fixed=fixed)
+    with pytest.raises(TypeError):
+        solve(V, F, fixed=fixed, gravitation=[0, 0, -1])     # unknown keyword
+    with pytest.raises(TypeError):
+        solve(V, F, V)                                       # V_init is keyword-only
+
+
+def test_static_finishes_when_rounding_stalls_the_line_search():
+    # a tip load whose Newton iteration reaches |g| ~ 1e-11 where the Armijo test can no
+    # longer see the energy decrease (below its rounding error): full Newton steps finish
+    V, F = ddg.grid(16, 3, size=(1.0, 0.2))
+    clamp = V[:, 0] < 1.5 / 16
+    idx = np.flatnonzero(np.isclose(V[:, 0], 1.0))
+    f = np.tile([0.0, 0.0, -1e-4], (idx.size, 1))
+    res = shells.solve_static_shell(V, F, fixed=clamp, point_loads=(idx, f))
+    assert res.converged
+    records = res.history[0].history
+    g0 = records[0].grad_norm
+    assert records[-1].grad_norm <= 1e-8 * g0
+    assert [r.iteration for r in records] == list(range(len(records)))
+    if "rounding" in res.message:          # the stall happened: a backtrack, then full steps
+        assert any(r.step_length < 1 for r in records[2:])
+        assert records[-1].step_length == 1.0
