@@ -236,8 +236,8 @@ CONST_WRONG = {
 }
 TESS_WRONG = {
     "one": (sp.Integer(1), "without the 1/3"),
-    "isotropic": (sp.Rational(3, 2), "isotropic constant"),
-    "equilateral estimate": (sp.Rational(5, 3), "equilateral estimate"),
+    "isotropic": (sp.Rational(3, 2), "averaged over all edge directions"),
+    "equilateral estimate": (sp.Rational(5, 3), "distance of the centroids"),
     "one family of the estimate": (sp.Rational(4, 3), "centroids"),
     "half angle": (lambda: 0.75, "not h/(2R)"),
     "half-edges": (sp.Integer(6), "once per half-edge"),

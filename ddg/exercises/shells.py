@@ -35,8 +35,8 @@ What is checked:
   3D constants are named.
 * ``tessellation-constant`` — the reader's number against the exact limit c = 3 and against
   :func:`ddg.shells.bending_energy` measured on fine rolled grids (to 1 %), with the
-  equilateral estimate :math:`4d_e\kappa_\perp^2`, the isotropic constant and the slips of
-  the derivation named.
+  per-edge estimate :math:`4d_e\kappa_\perp^2` (family by family and averaged over
+  directions) and the slips of the derivation named.
 
 Derivation exercises take the derived quantity itself: a function or a sympy expression
 (``tessellation-constant``: a sympy number such as ``sympy.Rational(7, 2)`` or
@@ -486,9 +486,11 @@ _TESS_C = 3.0
 _TESS_WRONG = [
     (1.0, "1 = W/(A/R²) would be the energy with d_e = a_1 + a_2 (without the 1/3), or the "
           "continuum ∫κ² da: the Discrete Shells weight on this grid is three times it."),
-    (1.5, "3/2 is the isotropic constant (equilateral triangles, 4⟨cos⁴⟩ = 3/2); the regular "
-          "right-triangle grid is not isotropic and gives another constant."),
-    (5.0 / 3, "5/3 is the equilateral estimate θ_e ≈ κ_⊥·(distance), an edge ≈ 4 d_e κ_⊥², "
+    (1.5, "3/2 is what the estimate 4 d_e κ_⊥² per edge, averaged over all edge directions "
+          "(4⟨cos⁴⟩ = 3/2), would give; it does not describe this grid (and is not the measured "
+          "value on equilateral lattices either, which also tends to 3): on the rolled grid "
+          "every cell stays planar and only the hinges along the axis bend."),
+    (5.0 / 3, "5/3 is the estimate θ_e ≈ κ_⊥·(distance of the centroids), an edge ≈ 4 d_e κ_⊥², "
               "applied family by family (axis edges 4/3, diagonals 1/3); on this grid the "
               "diagonals are exactly flat (each cell is a planar rectangle) and an axis "
               "hinge bends by the full cell width, θ = h/R, so it carries 9 d_e κ²."),
