@@ -25,6 +25,7 @@ parts:
     chapters:
       - file: book/elasticity
       - file: book/gamma-convergence
+      - file: book/discrete-shells
   - caption: Back matter
     chapters:
       - file: book/references
