@@ -41,7 +41,7 @@ from ddg import solvers  # noqa: E402
 from _common import machine, peak_bytes  # noqa: E402
 
 SUBDIVISIONS = (5, 6)   # 20 480 and 81 920 faces (7, 327 680 faces: --subdivisions 5 6 7)
-METHODS = ("cholmod", "cholespy", "scipy", "splu", "spsolve")
+METHODS = ("cholmod", "scipy", "splu", "spsolve")
 B = np.array([[2.0, 0.5, 0.3], [0.5, 2.0, 0.4], [0.3, 0.4, 2.0]])
 
 
@@ -75,7 +75,7 @@ def measure(method: str, H: sp.csc_matrix, H2: sp.csc_matrix) -> dict:
     rng = np.random.default_rng(0)
     b1, b3 = rng.standard_normal(N), rng.standard_normal((N, 3))
     out = {}
-    if method in ("cholmod", "cholespy", "scipy"):
+    if method in ("cholmod", "scipy"):
         chol = solvers.SparseCholesky(backend=method)
         out["first"], ok = _timed(lambda: chol.factorize(H))
         assert ok
@@ -103,7 +103,7 @@ def memory_child(method: str, subdivisions: int) -> None:
     H = shell_like(subdivisions)
     small = shell_like(2)
     b = np.ones(H.shape[0])
-    if method in ("cholmod", "cholespy", "scipy"):
+    if method in ("cholmod", "scipy"):
         solvers.SparseCholesky(small, backend=method)   # warm-up: libraries loaded
         keep = []
         print(peak_bytes(lambda: keep.append(solvers.SparseCholesky(H, backend=method))))
@@ -191,14 +191,15 @@ def render(rows: list, write: bool = True) -> None:
         "## Choice",
         "",
         "`backend=\"auto\"` takes the first available of `ddg.solvers.BACKENDS` = "
-        "(`cholmod`, `cholespy`, `scipy`). CHOLMOD through scikit-sparse is the fastest: at "
+        "(`cholmod`, `scipy`). CHOLMOD through scikit-sparse is the fastest: at "
         "81 920 faces 1.4x faster than `cholespy` on the first factorization and 2.5x on a "
         "refactorization (it keeps its analysis; `cholespy`'s interface cannot), at 1.5x "
         "its memory. But it builds against the system's SuiteSparse (Debian's "
         "`libsuitesparse-dev` 5.12 builds scikit-sparse 0.4.16; 0.5.x needs SuiteSparse 7), "
         "so it is used when importable and is not a dependency. `cholespy` (a wheel, "
-        "CHOLMOD inside, no system package) is the dependency: it reports indefinite "
-        "matrices itself, has the smallest memory and the fastest solves. The SuperLU "
+        "CHOLMOD inside, no system package; its rows above were measured when it was a "
+        "backend) is not used: after it reported a matrix that was not positive definite, a "
+        "later factorization in the same process crashed (segmentation fault). The SuperLU "
         "fallback needs nothing beyond SciPy; at 20 480 faces it was within 1.4x of the "
         "two, at two to four times their memory. SciPy's `splu` with its defaults and "
         "`spsolve` (neither tells definiteness) were the slowest: 1.2-1.6x CHOLMOD's first "

@@ -17,8 +17,8 @@ two pieces they share:
 
 Backends
 --------
-Three factorizations can be used; ``backend="auto"`` takes the first available one of
-:data:`BACKENDS` (the order measured in ``benchmarks/results/cholesky.md``):
+Two factorizations can be used; ``backend="auto"`` takes the first available one of
+:data:`BACKENDS` (measured in ``benchmarks/results/cholesky.md``):
 
 ``"cholmod"``
     CHOLMOD's supernodal :math:`LL^T` through scikit-sparse (``sksparse.cholmod``), when it
@@ -27,14 +27,6 @@ Three factorizations can be used; ``backend="auto"`` takes the first available o
     NaN) and raises ``CholmodNotPositiveDefiniteError``; that is reported as
     ``positive_definite = False``. The symbolic analysis (``analyze``) is kept and reused
     while the pattern is the same; the shift is CHOLMOD's own ``beta``.
-``"cholespy"``
-    The ``cholespy`` package (CHOLMOD inside a wheel, no system package): a dependency of
-    ``ddg``. Definiteness: its constructor raises ``ValueError("Matrix is not positive
-    definite!")`` when CHOLMOD meets a pivot that is not positive; that is reported as
-    ``positive_definite = False`` (the warning CHOLMOD prints is silenced). Checked against
-    the smallest eigenvalue on 1500 random symmetric matrices with eigenvalues
-    :math:`\pm 10^{-6}` about zero, without a mistake. Its interface has no separate
-    analysis: every factorization orders the matrix anew.
 ``"scipy"``
     The fallback that needs nothing beyond SciPy: SuperLU (``scipy.sparse.linalg.splu``)
     in symmetric mode without pivoting (``diag_pivot_thresh=0``, ordering
@@ -48,6 +40,12 @@ Three factorizations can be used; ``backend="auto"`` takes the first available o
     kept and reused (``permc_spec="NATURAL"`` on the permuted matrix) while the pattern
     stays the same. Without row pivoting the elimination is stable for positive definite
     matrices, which are the only ones that are solved with.
+
+The ``cholespy`` package (CHOLMOD in a wheel) was measured too and is not used: after it
+reports a matrix that is not positive definite, later factorizations in the same process
+crashed (a segmentation fault in the test suite: an indefinite Hessian, shifted until it
+factorized, then the next problem), so it cannot be the backend of a solver whose point is to
+meet indefinite matrices.
 
 Example
 -------
@@ -77,8 +75,6 @@ from __future__ import annotations
 import contextlib
 import importlib.util
 import math
-import os
-import sys
 import warnings
 from dataclasses import dataclass, field
 
@@ -98,7 +94,7 @@ __all__ = [
 ]
 
 #: Backends in the order ``backend="auto"`` tries them (measured: see the module docstring).
-BACKENDS = ("cholmod", "cholespy", "scipy")
+BACKENDS = ("cholmod", "scipy")
 
 _SHIFT_GROWTH = 10.0      # tau grows geometrically by this factor until H + tau I factorizes
 _SHIFT_RESTART = 0.25     # the next iteration restarts from this fraction of the last tau
@@ -119,14 +115,11 @@ def _importable(name: str) -> bool:
 def available_backends() -> tuple[str, ...]:
     """The backends of :data:`BACKENDS` that can be used here, in the order of preference.
 
-    ``"scipy"`` is always available; ``"cholmod"`` needs ``sksparse.cholmod`` and
-    ``"cholespy"`` the ``cholespy`` package.
+    ``"scipy"`` is always available; ``"cholmod"`` needs ``sksparse.cholmod``.
     """
     out = []
     for name in BACKENDS:
         if name == "cholmod" and not _importable("sksparse"):
-            continue
-        if name == "cholespy" and not _importable("cholespy"):
             continue
         if name == "cholmod":
             try:
@@ -146,33 +139,6 @@ def _resolve_backend(backend: str) -> str:
     if backend not in avail:
         raise ValueError(f"backend {backend!r} is not available here (available: {avail})")
     return backend
-
-
-@contextlib.contextmanager
-def _quiet_c_output():
-    """Silence what C code prints to the standard output and error streams (CHOLMOD's
-    'not positive definite' warning) for the duration of the block."""
-    fds = (1, 2)
-    saved = []
-    try:
-        for s in (sys.stdout, sys.stderr):
-            with contextlib.suppress(Exception):
-                s.flush()
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        try:
-            for fd in fds:
-                saved.append((fd, os.dup(fd)))
-                os.dup2(devnull, fd)
-        finally:
-            os.close(devnull)
-    except OSError:
-        pass
-    try:
-        yield
-    finally:
-        for fd, copy in saved:
-            os.dup2(copy, fd)
-            os.close(copy)
 
 
 def _as_symmetric_csc(A, *, name: str = "A") -> sp.csc_matrix:
@@ -217,7 +183,7 @@ class SparseCholesky:
         Symmetric matrix to factorize at once (see :meth:`factorize`).
     shift : float, optional
         :math:`\tau \ge 0` added to the diagonal (default 0).
-    backend : {"auto", "cholmod", "cholespy", "scipy"}
+    backend : {"auto", "cholmod", "scipy"}
         The factorization (module docstring); ``"auto"`` takes the first of
         :func:`available_backends`.
 
@@ -230,8 +196,7 @@ class SparseCholesky:
     n : int or None
         Size of the matrix.
     analyses : int
-        How many symbolic analyses were made (one per new sparsity pattern, except with
-        ``"cholespy"``, whose interface analyses every matrix).
+        How many symbolic analyses were made (one per new sparsity pattern).
     nnz_factor : int or None
         Stored entries of the factor, where the backend tells (``"cholmod"``: of :math:`L`;
         ``"scipy"``: of :math:`L` and :math:`U`); None otherwise.
@@ -311,25 +276,6 @@ class SparseCholesky:
         with contextlib.suppress(Exception):
             self.nnz_factor = int(factor.L().nnz)
 
-    def _factorize_cholespy(self, S, shift):
-        import cholespy
-
-        M = S + shift * sp.eye(S.shape[0], format="csc") if shift else S
-        M = sp.csc_matrix(M)
-        self.analyses += 1
-        try:
-            with _quiet_c_output():
-                solver = cholespy.CholeskySolverD(
-                    M.shape[0], np.ascontiguousarray(M.indptr, dtype=np.int32),
-                    np.ascontiguousarray(M.indices, dtype=np.int32),
-                    np.ascontiguousarray(M.data, dtype=np.float64), cholespy.MatrixType.CSC)
-        except ValueError as exc:
-            if "positive definite" in str(exc):
-                return
-            raise
-        self._solver = solver
-        self.positive_definite = True
-
     def _factorize_scipy(self, S, shift):
         n = S.shape[0]
         M = sp.csc_matrix(S + shift * sp.eye(n, format="csc")) if shift else S
@@ -388,11 +334,6 @@ class SparseCholesky:
             return np.zeros_like(b)
         if self.backend == "cholmod":
             return np.asarray(self._solver(b)).reshape(b.shape)
-        if self.backend == "cholespy":
-            b = np.ascontiguousarray(b)
-            x = np.zeros_like(b)
-            self._solver.solve(b, x)
-            return x
         lu, q = self._solver
         if q is None:
             return lu.solve(b)
@@ -562,7 +503,7 @@ def minimize_newton(fun, x0, *, free=None, tol: float = 1e-8, atol: float = 1e-1
         the Newton step of a convex model, always downhill. ``"none"``: plain Newton,
         :math:`H p = -g` solved by a sparse LU whatever the inertia (it heads for the
         nearest stationary point, saddles and maxima included).
-    backend : {"auto", "cholmod", "cholespy", "scipy"}
+    backend : {"auto", "cholmod", "scipy"}
         Factorization of ``shift="auto"`` (see :class:`SparseCholesky`).
     callback : callable, optional
         ``callback(record)`` with the :class:`NewtonRecord` of the start and of every step;

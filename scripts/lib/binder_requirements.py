@@ -22,8 +22,7 @@ OUT = REPO / "binder" / "requirements.txt"
 
 # What the notebooks import, besides ddg (whose own dependencies come from pyproject.toml).
 RUNTIME = ["numpy", "scipy", "trimesh", "numba", "matplotlib", "pyvista", "vtk", "plotly",
-           "ipywidgets", "sympy", "ipykernel", "pillow", "libigl", "scikit-fem",
-           "cholespy"]
+           "ipywidgets", "sympy", "ipykernel", "pillow", "libigl", "scikit-fem"]
 
 
 def _norm(name: str) -> str:
