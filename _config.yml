@@ -21,6 +21,7 @@ exclude_patterns:
   - "README.md"
   - "book/_extra"
   - "book/_ext"
+  - "book/data"
   - "**.ipynb_checkpoints"
 
 # Notebooks are stored without outputs and executed at every build; any error fails the build.

@@ -91,13 +91,18 @@ _M = np.array([[0.0, 0.0, 1.0], [0.0, -2.0, 0.0], [1.0, 0.0, 0.0]])
 # input
 # --------------------------------------------------------------------------------------
 
-def _positive_scalar(x, name, allow_zero=False):
+def _finite_scalar(x, name):
     try:
         value = float(x)
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be a finite number, got {x!r}") from None
     if np.ndim(x) != 0 or not np.isfinite(value):
         raise ValueError(f"{name} must be a finite number, got {x!r}")
+    return value
+
+
+def _positive_scalar(x, name, allow_zero=False):
+    value = _finite_scalar(x, name)
     if value < 0 or (value == 0 and not allow_zero):
         raise ValueError(f"{name} must be {'non-negative' if allow_zero else 'positive'}, got {x!r}")
     return value
@@ -105,12 +110,7 @@ def _positive_scalar(x, name, allow_zero=False):
 
 def _check_moduli(mu, lam):
     mu = _positive_scalar(mu, "mu")
-    try:
-        lam_v = float(lam)
-    except (TypeError, ValueError):
-        raise ValueError(f"lam must be a finite number, got {lam!r}") from None
-    if np.ndim(lam) != 0 or not np.isfinite(lam_v):
-        raise ValueError(f"lam must be a finite number, got {lam!r}")
+    lam_v = _finite_scalar(lam, "lam")
     if lam_v < 0:
         raise ValueError(f"lam must be non-negative (the log-det term needs mu/2 + lam/4 > 0 and "
                          f"a convex area term), got {lam!r}")
