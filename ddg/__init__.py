@@ -57,6 +57,14 @@ module                           what it holds (chapter)
 :mod:`ddg.shells`                discrete shells: membrane and hinge bending energies of a
                                  deformation with exact gradients and Hessian blocks
                                  (Discrete shells)
+:mod:`ddg.geodesic_calculus`     geodesic calculus on a manifold whose answers are known:
+                                 Christoffel symbols, geodesics and parallel transport as
+                                 ODEs, time-discrete geodesics, discrete LOG, EXP and
+                                 Schild's ladder on the sphere and the torus (Geodesic
+                                 calculus)
+:mod:`ddg.shell_space`           the space of discrete shells: path energy, discrete
+                                 geodesics, LOG, EXP and parallel transport of shells (The
+                                 space of shells)
 :mod:`ddg.plotting`              figures (PyVista off screen, interactive plotly views)
 :mod:`ddg.exercises`             the exercise checker
 ===============================  ============================================================
@@ -215,7 +223,7 @@ from .convergence import (
     normal_deviation,
     weak_mean_curvature_error,
 )
-from . import cells, convergence, curvature, datastructures, elasticity, exercises, functions, gamma_convergence, geometry, io, laplacians, mesh, plates, quality, shapes, shells, solvers, subdivision, surfaces  # noqa: E402
+from . import cells, convergence, curvature, datastructures, elasticity, exercises, functions, gamma_convergence, geodesic_calculus, geometry, io, laplacians, mesh, plates, quality, shapes, shell_space, shells, solvers, subdivision, surfaces  # noqa: E402
 
 __version__ = "0.1.0"
 
@@ -277,6 +285,7 @@ __all__ = [
     "flip_edges",
     "functions",
     "gamma_convergence",
+    "geodesic_calculus",
     "gaussian_curvature",
     "genus_surface",
     "geometric_splitting",
@@ -328,6 +337,7 @@ __all__ = [
     "schwarz_lantern",
     "shape_operator_mean_curvature",
     "shapes",
+    "shell_space",
     "shells",
     "smooth",
     "solve_poisson",

@@ -127,9 +127,11 @@ def _load_all() -> None:
         curvature,
         elasticity,
         functions,
+        geodesic_calculus,
         laplace,
         meshes,
         normals,
+        shell_space,
         shells,
         surfaces,
         warmup,
@@ -141,7 +143,8 @@ _BOOK_ORDER = ("How to use this book", "Notation and conventions", "Triangle mes
                "Normals and local averaging", "Functions on meshes and their gradients",
                "The Laplace–Beltrami operator", "Smooth surfaces", "Discrete curvatures",
                "Convergence of discrete geometry", "Elasticity and plate models",
-               "Γ-convergence and thin limits", "Discrete shells")
+               "Γ-convergence and thin limits", "Discrete shells",
+               "Geodesic calculus", "The space of shells")
 
 
 def list_exercises() -> list[tuple[str, str, str]]:
