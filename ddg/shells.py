@@ -46,9 +46,11 @@ build the pattern once and keep it (cached on the Topology, like the Laplacian p
 so they add entry-wise; the membrane Hessians store explicit zeros at the flap pairs. The
 cached scatter slots cost 324 bytes per face and 576 bytes per interior edge (int32).
 
-``value``, ``grad2`` and ``hess22`` (the simulation path: the reference fixed, the deformed
-shell moving) run in compiled kernels (Numba) in this module; every other request runs the
-whole-array NumPy formulas, which are the readable twins the tests compare the kernels with.
+Every request runs in compiled kernels (Numba) in this module: one loop over the faces
+(membrane) and one over the flaps (hinges) compute all the requested outputs of an element
+together and add them into the gradients and the CSR data arrays. The whole-array NumPy
+formulas beside them are the readable twins the tests compare the kernels with (and the path
+taken where a zero-area face makes the energy infinite or undefined, to return +inf or raise).
 
 Units: :math:`W_{\mathrm{mem}}` has units of :math:`\mu` times area (length²); the hinge
 energy is dimensionless (scale-invariant), so :math:`\gamma` has units of length², as the
@@ -911,52 +913,132 @@ def shell_energy(V_ref, V_def, F, mu=1.0, lam=1.0, gamma=1e-3, *, derivatives=No
 
 
 # --------------------------------------------------------------------------------------
-# compiled kernels of the simulation path: value, grad2, hess22 (deformed shell only)
+# compiled kernels: every output in one pass over the faces and one over the flaps
 # --------------------------------------------------------------------------------------
 # The NumPy functions above are the readable twins (``_membrane_parts``, ``_bending_parts``,
-# ``_hinge_derivatives``, ``_hinge_weight``); the tests compare the two. The kernels run
-# serially and accumulate into the gradient and the CSR data array directly.
+# ``_hinge_derivatives``, ``_hinge_weight``, ``_area_derivatives``); the tests compare the
+# two. The kernels run serially: one loop over the faces (membrane) and one over the flaps
+# (hinges) computes every requested output of an element and accumulates it into the
+# gradients and the CSR data arrays directly. An output not requested is passed as an
+# empty array and never touched.
 
 from ._kernels import _jit  # noqa: E402
 
 
+def _jit_inline(fn):
+    """:func:`ddg._kernels._jit`, inlined into its callers in Numba's IR (the helpers of the
+    kernels below take scratch arrays; as calls, every array argument costs a reference
+    count update, which dominated the loops)."""
+    import numba
+
+    try:
+        return numba.njit(cache=True, nogil=True, inline="always")(fn)
+    except RuntimeError:  # no cache locator
+        return numba.njit(nogil=True, inline="always")(fn)
+
+
+@_jit_inline
+def _nb_face_gradient(e1, e2, w0, w1, w2, scale, out, i, j, k):
+    """``out[(i, j, k)] += scale * (w . dp/dx)``, ``p = (|e1|^2, e1.e2, |e2|^2)``."""
+    for d in range(3):
+        g1 = scale * (2 * w0 * e1[d] + w1 * e2[d])
+        g2 = scale * (w1 * e1[d] + 2 * w2 * e2[d])
+        out[j, d] += g1
+        out[k, d] += g2
+        out[i, d] -= g1 + g2
+
+
+@_jit_inline
+def _nb_face_chain(r1, r2, s1, s2, Hp, w0, w1, w2, curv, K, HE, Hx):
+    r"""``Hx`` ``(9, 9)`` = :math:`J_r^\top H_p J_s` (+ :math:`\sum_q w_q\,\partial^2 p_q` if
+    ``curv``), the Jacobians ``J`` of ``p`` w.r.t. the corners of a face with edges
+    ``(r1, r2)`` (rows) and ``(s1, s2)`` (columns); ``K`` ``(3, 6)``, ``HE`` ``(6, 6)`` scratch."""
+    # K = Hp J_s, J_s rows: a -> (2 s1, 0), b -> (s2, s1), c -> (0, 2 s2)
+    for q in range(3):
+        for d in range(3):
+            K[q, d] = 2 * Hp[q, 0] * s1[d] + Hp[q, 1] * s2[d]
+            K[q, 3 + d] = Hp[q, 1] * s1[d] + 2 * Hp[q, 2] * s2[d]
+    for d in range(3):
+        for t in range(6):
+            HE[d, t] = 2 * r1[d] * K[0, t] + r2[d] * K[1, t]
+            HE[3 + d, t] = r1[d] * K[1, t] + 2 * r2[d] * K[2, t]
+    if curv:
+        for d in range(3):
+            HE[d, d] += 2 * w0
+            HE[d, 3 + d] += w1
+            HE[3 + d, d] += w1
+            HE[3 + d, 3 + d] += 2 * w2
+    # corners: x_1 <-> e1, x_2 <-> e2, x_0 <-> -(e1 + e2)
+    for d in range(3):
+        for e in range(3):
+            b00 = HE[d, e]
+            b01 = HE[d, 3 + e]
+            b10 = HE[3 + d, e]
+            b11 = HE[3 + d, 3 + e]
+            Hx[3 + d, 3 + e] = b00
+            Hx[3 + d, 6 + e] = b01
+            Hx[6 + d, 3 + e] = b10
+            Hx[6 + d, 6 + e] = b11
+            Hx[3 + d, e] = -(b00 + b01)
+            Hx[6 + d, e] = -(b10 + b11)
+            Hx[d, 3 + e] = -(b00 + b10)
+            Hx[d, 6 + e] = -(b01 + b11)
+            Hx[d, e] = b00 + b01 + b10 + b11
+
+
+@_jit_inline
+def _nb_scatter(data, slots, M, scale, s):
+    """``data[slots[r, c]] += scale * M[r, c]`` for ``r, c < s``."""
+    for r in range(s):
+        for c in range(s):
+            data[slots[r, c]] += scale * M[r, c]
+
+
 @_jit
-def _nb_membrane(X, Y, F, c1, c2, c3, c0, grad, data, slots, scale, want_grad, want_hess):
-    """Membrane value; adds ``scale *`` grad2 to ``grad`` and ``scale *`` hess22 to ``data``.
+def _nb_membrane(X, Y, F, c1, c2, c3, c0, scale, grad1, grad2, data11, data22, data12,
+                 slots, want):
+    """Membrane value; adds ``scale *`` grad1, grad2 to ``grad1``, ``grad2`` and ``scale *``
+    hess11, hess22, hess12 to ``data11``, ``data22``, ``data12`` where ``want[1:]`` (the
+    order of ``DERIVATIVES``) asks for them.
 
     Returns ``(value, bad)``: ``bad >= 0`` is a face of zero reference (``-2 - f``) or
     deformed (``f``) area, where nothing is accumulated any more."""
+    g1w, g2w, h11w, h22w, h12w = want[1], want[2], want[3], want[4], want[5]
+    need1 = g1w or h11w or h12w
+    need2 = g2w or h22w or h12w
     m = F.shape[0]
     val = 0.0
-    JE = np.zeros((3, 6))
+    K = np.empty((3, 6))
     HE = np.empty((6, 6))
     Hx = np.empty((9, 9))
     Hp = np.empty((3, 3))
-    D = np.array([[-1.0, -1.0], [1.0, 0.0], [0.0, 1.0]])
-    e1 = np.empty(3)
-    e2 = np.empty(3)
+    r1 = np.empty(3)
+    r2 = np.empty(3)
+    s1 = np.empty(3)
+    s2 = np.empty(3)
+    dg = np.empty(3)
+    dgt = np.empty(3)
     for f in range(m):
         i, j, k = F[f, 0], F[f, 1], F[f, 2]
         a = b = c = at = bt = ct = 0.0
         for d in range(3):
-            r1 = X[j, d] - X[i, d]
-            r2 = X[k, d] - X[i, d]
-            s1 = Y[j, d] - Y[i, d]
-            s2 = Y[k, d] - Y[i, d]
-            e1[d], e2[d] = s1, s2
-            a += r1 * r1
-            b += r1 * r2
-            c += r2 * r2
-            at += s1 * s1
-            bt += s1 * s2
-            ct += s2 * s2
-        rx1, ry1, rz1 = X[j, 0] - X[i, 0], X[j, 1] - X[i, 1], X[j, 2] - X[i, 2]
-        rx2, ry2, rz2 = X[k, 0] - X[i, 0], X[k, 1] - X[i, 1], X[k, 2] - X[i, 2]
-        nx, ny, nz = ry1 * rz2 - rz1 * ry2, rz1 * rx2 - rx1 * rz2, rx1 * ry2 - ry1 * rx2
+            r1[d] = X[j, d] - X[i, d]
+            r2[d] = X[k, d] - X[i, d]
+            s1[d] = Y[j, d] - Y[i, d]
+            s2[d] = Y[k, d] - Y[i, d]
+            a += r1[d] * r1[d]
+            b += r1[d] * r2[d]
+            c += r2[d] * r2[d]
+            at += s1[d] * s1[d]
+            bt += s1[d] * s2[d]
+            ct += s2[d] * s2[d]
+        nx = r1[1] * r2[2] - r1[2] * r2[1]
+        ny = r1[2] * r2[0] - r1[0] * r2[2]
+        nz = r1[0] * r2[1] - r1[1] * r2[0]
         g = nx * nx + ny * ny + nz * nz
-        nx = e1[1] * e2[2] - e1[2] * e2[1]
-        ny = e1[2] * e2[0] - e1[0] * e2[2]
-        nz = e1[0] * e2[1] - e1[1] * e2[0]
+        nx = s1[1] * s2[2] - s1[2] * s2[1]
+        ny = s1[2] * s2[0] - s1[0] * s2[2]
+        nz = s1[0] * s2[1] - s1[1] * s2[0]
         gt = nx * nx + ny * ny + nz * nz
         if not g > 0:
             return val, -2 - f
@@ -966,65 +1048,61 @@ def _nb_membrane(X, Y, F, c1, c2, c3, c0, grad, data, slots, scale, want_grad, w
         rg = np.sqrt(g)
         logr = np.log(gt / g)
         val += 0.5 * rg * (c1 * T / g + c2 * gt / g - c3 * logr - c0)
-        if not (want_grad or want_hess):
+        if not (need1 or need2):
             continue
+        ig = 1.0 / g
         phi_T = 0.5 * c1 / rg
         phi_gt = 0.5 * c2 / rg - 0.5 * c3 * rg / gt
-        dgt0, dgt1, dgt2 = ct, -2 * bt, at
-        w0 = phi_gt * dgt0 + phi_T * c
-        w1 = phi_gt * dgt1 - phi_T * 2 * b
-        w2 = phi_gt * dgt2 + phi_T * a
-        if want_grad:
-            for d in range(3):
-                g1 = scale * (2 * w0 * e1[d] + w1 * e2[d])
-                g2 = scale * (w1 * e1[d] + 2 * w2 * e2[d])
-                grad[j, d] += g1
-                grad[k, d] += g2
-                grad[i, d] -= g1 + g2
-        if want_hess:
+        s = c1 * T + c2 * gt
+        phi_g = -0.25 * s * ig / rg + 0.25 / rg * (-c3 * logr - c0 + 2 * c3)
+        dg[0], dg[1], dg[2] = c, -2 * b, a
+        dgt[0], dgt[1], dgt[2] = ct, -2 * bt, at
+        # dW/dp (reference) and dW/dp~ (deformed)
+        u0 = phi_g * dg[0] + phi_T * dgt[0]
+        u1 = phi_g * dg[1] + phi_T * dgt[1]
+        u2 = phi_g * dg[2] + phi_T * dgt[2]
+        v0 = phi_gt * dgt[0] + phi_T * dg[0]
+        v1 = phi_gt * dgt[1] + phi_T * dg[1]
+        v2 = phi_gt * dgt[2] + phi_T * dg[2]
+        if g1w:
+            _nb_face_gradient(r1, r2, u0, u1, u2, scale, grad1, i, j, k)
+        if g2w:
+            _nb_face_gradient(s1, s2, v0, v1, v2, scale, grad2, i, j, k)
+        phi_Tg = -0.25 * c1 * ig / rg
+        if h11w:
+            phi_gg = 0.375 * s * ig * ig / rg - 0.125 * ig / rg * (-c3 * logr - c0)
+            for q in range(3):
+                for r in range(3):
+                    Hp[q, r] = phi_gg * dg[q] * dg[r] + phi_Tg * (dg[q] * dgt[r] + dgt[q] * dg[r])
+            Hp[0, 2] += phi_g
+            Hp[2, 0] += phi_g
+            Hp[1, 1] -= 2 * phi_g
+            _nb_face_chain(r1, r2, r1, r2, Hp, u0, u1, u2, True, K, HE, Hx)
+            _nb_scatter(data11, slots[f], Hx, scale, 9)
+        if h22w:
             phi_gtgt = 0.5 * c3 * rg / (gt * gt)
-            dgt = (dgt0, dgt1, dgt2)
             for q in range(3):
                 for r in range(3):
                     Hp[q, r] = phi_gtgt * dgt[q] * dgt[r]
             Hp[0, 2] += phi_gt
             Hp[2, 0] += phi_gt
             Hp[1, 1] -= 2 * phi_gt
-            for d in range(3):
-                JE[0, d] = 2 * e1[d]
-                JE[0, 3 + d] = 0.0
-                JE[1, d] = e2[d]
-                JE[1, 3 + d] = e1[d]
-                JE[2, d] = 0.0
-                JE[2, 3 + d] = 2 * e2[d]
-            for s in range(6):
-                for t in range(6):
-                    acc = 0.0
-                    for q in range(3):
-                        for r in range(3):
-                            acc += JE[q, s] * Hp[q, r] * JE[r, t]
-                    HE[s, t] = acc
-            for d in range(3):
-                HE[d, d] += 2 * w0
-                HE[d, 3 + d] += w1
-                HE[3 + d, d] += w1
-                HE[3 + d, 3 + d] += 2 * w2
-            for cr in range(3):
-                for cc in range(3):
-                    for d in range(3):
-                        for e in range(3):
-                            acc = 0.0
-                            for al in range(2):
-                                for be in range(2):
-                                    acc += D[cr, al] * D[cc, be] * HE[3 * al + d, 3 * be + e]
-                            Hx[3 * cr + d, 3 * cc + e] = acc
-            for r in range(9):
-                for s in range(9):
-                    data[slots[f, r, s]] += scale * Hx[r, s]
+            _nb_face_chain(s1, s2, s1, s2, Hp, v0, v1, v2, True, K, HE, Hx)
+            _nb_scatter(data22, slots[f], Hx, scale, 9)
+        if h12w:
+            phi_ggt = -0.25 * c2 * ig / rg - 0.25 * c3 / (rg * gt)
+            for q in range(3):
+                for r in range(3):
+                    Hp[q, r] = phi_ggt * dg[q] * dgt[r] + phi_Tg * dg[q] * dg[r]
+            Hp[0, 2] += phi_T
+            Hp[2, 0] += phi_T
+            Hp[1, 1] -= 2 * phi_T
+            _nb_face_chain(r1, r2, s1, s2, Hp, 0.0, 0.0, 0.0, False, K, HE, Hx)
+            _nb_scatter(data12, slots[f], Hx, scale, 9)
     return val, -1
 
 
-@_jit
+@_jit_inline
 def _nb_skew_into(M, col, u, sign):
     # columns col..col+2 of M (3, 12) += sign * [u]_x
     M[0, col + 1] += -sign * u[2]
@@ -1035,228 +1113,341 @@ def _nb_skew_into(M, col, u, sign):
     M[2, col + 1] += sign * u[0]
 
 
-@_jit
+@_jit_inline
 def _nb_cross(u, v, out):
     out[0] = u[1] * v[2] - u[2] * v[1]
     out[1] = u[2] * v[0] - u[0] * v[2]
     out[2] = u[0] * v[1] - u[1] * v[0]
 
 
-@_jit
-def _nb_hinge_reference(X, flaps, theta, w):
-    """Signed dihedral angle and ``|e|^2 / d_e`` of every flap; returns a bad flap or -1."""
-    e = np.empty(3)
-    rk = np.empty(3)
-    rl = np.empty(3)
-    N0 = np.empty(3)
-    N1 = np.empty(3)
-    C = np.empty(3)
-    for h in range(flaps.shape[0]):
-        i, j, k, l = flaps[h, 0], flaps[h, 1], flaps[h, 2], flaps[h, 3]
+@_jit_inline
+def _nb_dihedral(P, i, j, k, l, order, gv, H, v3, v12, m312, P3):
+    """Signed dihedral angle of the flap ``(i, j, k, l)`` of positions ``P``, with its
+    gradient ``gv`` ``(12,)`` (``order >= 1``) and symmetrized Hessian ``H`` ``(12, 12)``
+    (``order >= 2``), as :func:`_hinge_derivatives`. ``v3`` ``(7, 3)``, ``v12`` ``(3, 12)``,
+    ``m312`` ``(4, 3, 12)``, ``P3`` ``(3, 3)`` are scratch. Returns ``(theta, w, ok)``
+    with the hinge weight ``w = |e|^2 / d_e = 6 |e|^2 / (|N_0| + |N_1|)`` in passing, ``ok``
+    False on a zero-area face (nothing else written)."""
+    e, rk, rl, N0, N1, C, tmp = v3[0], v3[1], v3[2], v3[3], v3[4], v3[5], v3[6]
+    for d in range(3):
+        e[d] = P[j, d] - P[i, d]
+        rk[d] = P[k, d] - P[i, d]
+        rl[d] = P[l, d] - P[j, d]
+        tmp[d] = -e[d]
+    _nb_cross(e, rk, N0)
+    _nb_cross(tmp, rl, N1)
+    _nb_cross(N0, N1, C)
+    L2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2]
+    le = np.sqrt(L2)
+    q0 = N0[0] * N0[0] + N0[1] * N0[1] + N0[2] * N0[2]
+    q1 = N1[0] * N1[0] + N1[1] * N1[1] + N1[2] * N1[2]
+    if not (q0 > 0 and q1 > 0):
+        return 0.0, 0.0, False
+    th = np.arctan2((C[0] * e[0] + C[1] * e[1] + C[2] * e[2]) / le,
+                    N0[0] * N1[0] + N0[1] * N1[1] + N0[2] * N1[2])
+    w = 6.0 * L2 / (np.sqrt(q0) + np.sqrt(q1))
+    if order == 0:
+        return th, w, True
+    # rl := x_l - x_i from here on
+    for d in range(3):
+        rl[d] += e[d]
+    ak = (rk[0] * e[0] + rk[1] * e[1] + rk[2] * e[2]) / L2
+    al = (rl[0] * e[0] + rl[1] * e[1] + rl[2] * e[2]) / L2
+    for d in range(3):
+        gk = -le / q0 * N0[d]
+        gl = -le / q1 * N1[d]
+        gv[6 + d] = gk
+        gv[9 + d] = gl
+        gv[d] = -(1 - ak) * gk - (1 - al) * gl
+        gv[3 + d] = -ak * gk - al * gl
+    if order == 1:
+        return th, w, True
+    dle, dak, dal = v12[0], v12[1], v12[2]
+    dN0, dN1, Hk, Hl = m312[0], m312[1], m312[2], m312[3]
+    for c in range(12):
+        dle[c] = 0.0
+        dak[c] = 0.0
+        dal[c] = 0.0
         for d in range(3):
-            e[d] = X[j, d] - X[i, d]
-            rk[d] = X[k, d] - X[i, d]
-            rl[d] = X[l, d] - X[j, d]
-        _nb_cross(e, rk, N0)
-        for d in range(3):
-            e[d] = -e[d]
-        _nb_cross(e, rl, N1)
-        for d in range(3):
-            e[d] = -e[d]
-        _nb_cross(N0, N1, C)
-        L2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2]
-        q0 = N0[0] * N0[0] + N0[1] * N0[1] + N0[2] * N0[2]
-        q1 = N1[0] * N1[0] + N1[1] * N1[1] + N1[2] * N1[2]
-        if not (q0 > 0 and q1 > 0):
-            return h
-        theta[h] = np.arctan2((C[0] * e[0] + C[1] * e[1] + C[2] * e[2]) / np.sqrt(L2),
-                              N0[0] * N1[0] + N0[1] * N1[1] + N0[2] * N1[2])
-        w[h] = 6.0 * L2 / (np.sqrt(q0) + np.sqrt(q1))
-    return -1
-
-
-@_jit
-def _nb_bending(Y, flaps, theta_ref, w, grad, data, slots, scale, want_grad, want_hess):
-    """Hinge value; adds ``scale *`` grad2 / hess22 as :func:`_nb_membrane`. Returns
-    ``(value, bad)`` with ``bad`` a flap next to a zero-area deformed face, or -1."""
-    e = np.empty(3)
-    rk = np.empty(3)
-    rl = np.empty(3)
-    N0 = np.empty(3)
-    N1 = np.empty(3)
-    C = np.empty(3)
-    tmp = np.empty(3)
-    gv = np.empty(12)
-    dle = np.empty(12)
-    dak = np.empty(12)
-    dal = np.empty(12)
-    dN0 = np.empty((3, 12))
-    dN1 = np.empty((3, 12))
-    Hk = np.empty((3, 12))
-    Hl = np.empty((3, 12))
-    H = np.empty((12, 12))
-    P = np.empty((3, 3))
-    val = 0.0
-    for h in range(flaps.shape[0]):
-        i, j, k, l = flaps[h, 0], flaps[h, 1], flaps[h, 2], flaps[h, 3]
-        for d in range(3):
-            e[d] = Y[j, d] - Y[i, d]
-            rk[d] = Y[k, d] - Y[i, d]
-            rl[d] = Y[l, d] - Y[j, d]
-            tmp[d] = -e[d]
-        _nb_cross(e, rk, N0)
-        _nb_cross(tmp, rl, N1)
-        _nb_cross(N0, N1, C)
-        L2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2]
-        le = np.sqrt(L2)
-        q0 = N0[0] * N0[0] + N0[1] * N0[1] + N0[2] * N0[2]
-        q1 = N1[0] * N1[0] + N1[1] * N1[1] + N1[2] * N1[2]
-        if not (q0 > 0 and q1 > 0):
-            return val, h
-        th = np.arctan2((C[0] * e[0] + C[1] * e[1] + C[2] * e[2]) / le,
-                        N0[0] * N1[0] + N0[1] * N1[1] + N0[2] * N1[2])
-        delta = theta_ref[h] - th
-        wh = w[h]
-        val += wh * delta * delta
-        if not (want_grad or want_hess):
-            continue
-        # rl := x_l - x_i from here on
-        for d in range(3):
-            rl[d] += e[d]
-        ak = (rk[0] * e[0] + rk[1] * e[1] + rk[2] * e[2]) / L2
-        al = (rl[0] * e[0] + rl[1] * e[1] + rl[2] * e[2]) / L2
-        for d in range(3):
-            gk = -le / q0 * N0[d]
-            gl = -le / q1 * N1[d]
-            gv[6 + d] = gk
-            gv[9 + d] = gl
-            gv[d] = -(1 - ak) * gk - (1 - al) * gl
-            gv[3 + d] = -ak * gk - al * gl
-        if want_grad:
-            fac = -2.0 * scale * wh * delta
-            for d in range(3):
-                grad[i, d] += fac * gv[d]
-                grad[j, d] += fac * gv[3 + d]
-                grad[k, d] += fac * gv[6 + d]
-                grad[l, d] += fac * gv[9 + d]
-        if not want_hess:
-            continue
-        for c in range(12):
-            dle[c] = 0.0
-            dak[c] = 0.0
-            dal[c] = 0.0
-            for d in range(3):
-                dN0[d, c] = 0.0
-                dN1[d, c] = 0.0
-        ek = (rk[0] * e[0] + rk[1] * e[1] + rk[2] * e[2]) / L2
-        el = (rl[0] * e[0] + rl[1] * e[1] + rl[2] * e[2]) / L2
-        for d in range(3):
-            dle[d] = -e[d] / le
-            dle[3 + d] = e[d] / le
-            prk = (rk[d] - 2 * ek * e[d]) / L2
-            prl = (rl[d] - 2 * el * e[d]) / L2
-            dak[d] = -e[d] / L2 - prk
-            dak[3 + d] = prk
-            dak[6 + d] = e[d] / L2
-            dal[d] = -e[d] / L2 - prl
-            dal[3 + d] = prl
-            dal[9 + d] = e[d] / L2
-        # dN0: slot i [x_k - x_j], slot j -[x_k - x_i], slot k [e]
-        for d in range(3):
-            tmp[d] = rk[d] - e[d]
-        _nb_skew_into(dN0, 0, tmp, 1.0)
-        _nb_skew_into(dN0, 3, rk, -1.0)
-        _nb_skew_into(dN0, 6, e, 1.0)
-        # dN1: slot i -[x_l - x_j], slot j [x_l - x_i], slot l -[e]
-        for d in range(3):
-            tmp[d] = rl[d] - e[d]
-        _nb_skew_into(dN1, 0, tmp, -1.0)
-        _nb_skew_into(dN1, 3, rl, 1.0)
-        _nb_skew_into(dN1, 9, e, -1.0)
-        for side in range(2):
-            N = N0 if side == 0 else N1
-            q = q0 if side == 0 else q1
-            dN = dN0 if side == 0 else dN1
-            Hs = Hk if side == 0 else Hl
-            for a_ in range(3):
-                for b_ in range(3):
-                    P[a_, b_] = le / q * ((1.0 if a_ == b_ else 0.0) - 2 * N[a_] * N[b_] / q)
-            for a_ in range(3):
-                for c in range(12):
-                    acc = N[a_] * dle[c] / q
-                    for b_ in range(3):
-                        acc += P[a_, b_] * dN[b_, c]
-                    Hs[a_, c] = -acc
+            dN0[d, c] = 0.0
+            dN1[d, c] = 0.0
+    for d in range(3):
+        dle[d] = -e[d] / le
+        dle[3 + d] = e[d] / le
+        prk = (rk[d] - 2 * ak * e[d]) / L2
+        prl = (rl[d] - 2 * al * e[d]) / L2
+        dak[d] = -e[d] / L2 - prk
+        dak[3 + d] = prk
+        dak[6 + d] = e[d] / L2
+        dal[d] = -e[d] / L2 - prl
+        dal[3 + d] = prl
+        dal[9 + d] = e[d] / L2
+    # dN0: slot i [x_k - x_j], slot j -[x_k - x_i], slot k [e]
+    for d in range(3):
+        tmp[d] = rk[d] - e[d]
+    _nb_skew_into(dN0, 0, tmp, 1.0)
+    _nb_skew_into(dN0, 3, rk, -1.0)
+    _nb_skew_into(dN0, 6, e, 1.0)
+    # dN1: slot i -[x_l - x_j], slot j [x_l - x_i], slot l -[e]
+    for d in range(3):
+        tmp[d] = rl[d] - e[d]
+    _nb_skew_into(dN1, 0, tmp, -1.0)
+    _nb_skew_into(dN1, 3, rl, 1.0)
+    _nb_skew_into(dN1, 9, e, -1.0)
+    for side in range(2):
+        N = N0 if side == 0 else N1
+        q = q0 if side == 0 else q1
+        dN = dN0 if side == 0 else dN1
+        Hs = Hk if side == 0 else Hl
         for a_ in range(3):
-            gk = gv[6 + a_]
-            gl = gv[9 + a_]
+            for b_ in range(3):
+                P3[a_, b_] = le / q * ((1.0 if a_ == b_ else 0.0) - 2 * N[a_] * N[b_] / q)
+        for a_ in range(3):
             for c in range(12):
-                ok = gk * dak[c]
-                ol = gl * dal[c]
-                H[a_, c] = ok - (1 - ak) * Hk[a_, c] + ol - (1 - al) * Hl[a_, c]
-                H[3 + a_, c] = -ok - ak * Hk[a_, c] - ol - al * Hl[a_, c]
-                H[6 + a_, c] = Hk[a_, c]
-                H[9 + a_, c] = Hl[a_, c]
-        f2 = 2.0 * scale * wh
+                acc = N[a_] * dle[c] / q
+                for b_ in range(3):
+                    acc += P3[a_, b_] * dN[b_, c]
+                Hs[a_, c] = -acc
+    for a_ in range(3):
+        gk = gv[6 + a_]
+        gl = gv[9 + a_]
+        for c in range(12):
+            ok = gk * dak[c]
+            ol = gl * dal[c]
+            H[a_, c] = ok - (1 - ak) * Hk[a_, c] + ol - (1 - al) * Hl[a_, c]
+            H[3 + a_, c] = -ok - ak * Hk[a_, c] - ol - al * Hl[a_, c]
+            H[6 + a_, c] = Hk[a_, c]
+            H[9 + a_, c] = Hl[a_, c]
+    for r in range(12):
+        for c in range(r + 1, 12):
+            s = 0.5 * (H[r, c] + H[c, r])
+            H[r, c] = s
+            H[c, r] = s
+    return th, w, True
+
+
+@_jit_inline
+def _nb_area(P, i, j, k, order, slot, dS, HS, e1, e2, Hp, K, HE, Hx):
+    """Area of the triangle ``(i, j, k)`` of ``P``; for ``order >= 1`` adds its gradient to
+    ``dS`` ``(12,)`` and for ``order >= 2`` its Hessian to ``HS`` ``(12, 12)`` at the flap
+    slots ``slot`` ``(3,)`` of its corners (as :func:`_area_derivatives`)."""
+    for d in range(3):
+        e1[d] = P[j, d] - P[i, d]
+        e2[d] = P[k, d] - P[i, d]
+    nx = e1[1] * e2[2] - e1[2] * e2[1]
+    ny = e1[2] * e2[0] - e1[0] * e2[2]
+    nz = e1[0] * e2[1] - e1[1] * e2[0]
+    g = nx * nx + ny * ny + nz * nz
+    rg = np.sqrt(g)
+    if order == 0:
+        return 0.5 * rg
+    a = e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]
+    b = e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2]
+    c = e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2]
+    w0, w1, w2 = c / (4 * rg), -2 * b / (4 * rg), a / (4 * rg)   # dA / dp
+    for d in range(3):
+        g1 = 2 * w0 * e1[d] + w1 * e2[d]
+        g2 = w1 * e1[d] + 2 * w2 * e2[d]
+        dS[3 * slot[1] + d] += g1
+        dS[3 * slot[2] + d] += g2
+        dS[3 * slot[0] + d] -= g1 + g2
+    if order == 1:
+        return 0.5 * rg
+    dg0, dg1, dg2 = c, -2 * b, a
+    f = 1.0 / (8 * rg * g)
+    Hp[0, 0], Hp[0, 1], Hp[0, 2] = -f * dg0 * dg0, -f * dg0 * dg1, -f * dg0 * dg2 + 1 / (4 * rg)
+    Hp[1, 0], Hp[1, 1], Hp[1, 2] = -f * dg1 * dg0, -f * dg1 * dg1 - 2 / (4 * rg), -f * dg1 * dg2
+    Hp[2, 0], Hp[2, 1], Hp[2, 2] = -f * dg2 * dg0 + 1 / (4 * rg), -f * dg2 * dg1, -f * dg2 * dg2
+    _nb_face_chain(e1, e2, e1, e2, Hp, w0, w1, w2, True, K, HE, Hx)
+    for r in range(3):
+        for s in range(3):
+            for d in range(3):
+                for t in range(3):
+                    HS[3 * slot[r] + d, 3 * slot[s] + t] += Hx[3 * r + d, 3 * s + t]
+    return 0.5 * rg
+
+
+@_jit_inline
+def _nb_hinge_weight(P, i, j, k, l, order, dw, d2w, dS, HS, slots, e1, e2, Hp, K, HE, Hx):
+    """``w = 3 |e|^2 / (A_0 + A_1)`` of the flap ``(i, j, k, l)``, with ``dw`` ``(12,)``
+    (``order >= 1``) and ``d2w`` ``(12, 12)`` (``order >= 2``), as :func:`_hinge_weight`;
+    ``slots`` ``(2, 3)`` = the flap slots of the two faces, ``(0, 1, 2)`` and ``(0, 1, 3)``."""
+    if order >= 1:
         for r in range(12):
-            for c in range(r, 12):
-                v = f2 * (gv[r] * gv[c] - delta * 0.5 * (H[r, c] + H[c, r]))
-                data[slots[h, r, c]] += v
-                if c != r:
-                    data[slots[h, c, r]] += v
+            dS[r] = 0.0
+            if order >= 2:
+                for c in range(12):
+                    HS[r, c] = 0.0
+    S = (_nb_area(P, i, j, k, order, slots[0], dS, HS, e1, e2, Hp, K, HE, Hx)
+         + _nb_area(P, i, j, l, order, slots[1], dS, HS, e1, e2, Hp, K, HE, Hx))
+    L = 0.0
+    for d in range(3):
+        L += (P[j, d] - P[i, d]) ** 2
+    w = 3 * L / S
+    if order == 0:
+        return w
+    iS = 1.0 / S
+    for r in range(12):
+        dw[r] = -3 * L * iS * iS * dS[r]
+    for d in range(3):
+        ed = P[j, d] - P[i, d]
+        dw[d] -= 6 * ed * iS
+        dw[3 + d] += 6 * ed * iS
+    if order == 1:
+        return w
+    # d2w = 3 (HL / S - (dL dS^T + dS dL^T) / S^2 + 2 L dS dS^T / S^3 - L HS / S^2),
+    # dL = (-2 e, 2 e, 0, 0), HL = 2 (I, -I; -I, I) on the slots i, j
+    for r in range(12):
+        for c in range(12):
+            d2w[r, c] = 3 * L * iS * iS * (2 * dS[r] * dS[c] * iS - HS[r, c])
+    for d in range(3):
+        ed = 2 * (P[j, d] - P[i, d])
+        for c in range(12):
+            t = 3 * ed * dS[c] * iS * iS
+            d2w[d, c] += t
+            d2w[c, d] += t
+            d2w[3 + d, c] -= t
+            d2w[c, 3 + d] -= t
+        d2w[d, d] += 6 * iS
+        d2w[3 + d, 3 + d] += 6 * iS
+        d2w[d, 3 + d] -= 6 * iS
+        d2w[3 + d, d] -= 6 * iS
+    return w
+
+
+@_jit
+def _nb_bending(X, Y, flaps, scale, grad1, grad2, data11, data22, data12, slots, want):
+    """Hinge value (unscaled); adds ``scale *`` the requested derivatives as
+    :func:`_nb_membrane` does. Returns ``(value, bad)``: ``bad`` is ``-2 - h`` for a flap
+    ``h`` next to a zero-area reference face, ``h`` for one next to a zero-area deformed
+    face, -1 when all are fine."""
+    g1w, g2w, h11w, h22w, h12w = want[1], want[2], want[3], want[4], want[5]
+    need1 = g1w or h11w or h12w
+    need2 = g2w or h22w or h12w
+    o1 = 2 if h11w else (1 if need1 else 0)
+    o2 = 2 if h22w else (1 if need2 else 0)
+    v3 = np.empty((7, 3))
+    v12 = np.empty((3, 12))
+    m312 = np.empty((4, 3, 12))
+    P3 = np.empty((3, 3))
+    gv1 = np.zeros(12)
+    gv2 = np.zeros(12)
+    H1 = np.zeros((12, 12))
+    H2 = np.zeros((12, 12))
+    dw = np.zeros(12)
+    d2w = np.zeros((12, 12))
+    dS = np.zeros(12)
+    HS = np.zeros((12, 12))
+    M = np.empty((12, 12))
+    fslots = np.array([[0, 1, 2], [0, 1, 3]])
+    e1 = np.empty(3)
+    e2 = np.empty(3)
+    Hp = np.empty((3, 3))
+    K = np.empty((3, 6))
+    HE = np.empty((6, 6))
+    Hx = np.empty((9, 9))
+    vtx = np.empty(4, dtype=np.int64)
+    val = 0.0
+    ne = flaps.shape[0]
+    ref = np.empty((ne if o1 == 0 else 0, 2))
+    for h in range(ref.shape[0]):   # a pass of its own when only angle and weight are needed
+        th, w, ok = _nb_dihedral(X, flaps[h, 0], flaps[h, 1], flaps[h, 2], flaps[h, 3], 0, gv1, H1,
+                                 v3, v12, m312, P3)
+        if not ok:
+            return val, -2 - h
+        ref[h, 0], ref[h, 1] = th, w
+    for h in range(ne):
+        i, j, k, l = flaps[h, 0], flaps[h, 1], flaps[h, 2], flaps[h, 3]
+        if o1 == 0:
+            th, w = ref[h, 0], ref[h, 1]
+        else:
+            th, w, ok = _nb_dihedral(X, i, j, k, l, o1, gv1, H1, v3, v12, m312, P3)
+            if not ok:
+                return val, -2 - h
+        tht, _, ok = _nb_dihedral(Y, i, j, k, l, o2, gv2, H2, v3, v12, m312, P3)
+        if not ok:
+            return val, h
+        if o1 > 0:
+            _nb_hinge_weight(X, i, j, k, l, o1, dw, d2w, dS, HS, fslots, e1, e2, Hp, K, HE, Hx)
+        delta = th - tht
+        val += w * delta * delta
+        if not (need1 or need2):
+            continue
+        vtx[0], vtx[1], vtx[2], vtx[3] = i, j, k, l
+        if g1w:
+            for s in range(4):
+                for d in range(3):
+                    r = 3 * s + d
+                    grad1[vtx[s], d] += scale * (delta * delta * dw[r] + 2 * w * delta * gv1[r])
+        if g2w:
+            fac = -2.0 * scale * w * delta
+            for s in range(4):
+                for d in range(3):
+                    grad2[vtx[s], d] += fac * gv2[3 * s + d]
+        if h11w:
+            for r in range(12):
+                for c in range(12):
+                    M[r, c] = (delta * delta * d2w[r, c] + 2 * delta * (dw[r] * gv1[c] + gv1[r] * dw[c])
+                               + 2 * w * gv1[r] * gv1[c] + 2 * w * delta * H1[r, c])
+            _nb_scatter(data11, slots[h], M, scale, 12)
+        if h22w:
+            for r in range(12):
+                for c in range(12):
+                    M[r, c] = 2 * w * (gv2[r] * gv2[c] - delta * H2[r, c])
+            _nb_scatter(data22, slots[h], M, scale, 12)
+        if h12w:
+            for r in range(12):
+                for c in range(12):
+                    M[r, c] = -2 * (delta * dw[r] + w * gv1[r]) * gv2[c]
+            _nb_scatter(data12, slots[h], M, scale, 12)
     return val, -1
 
 
-_FAST = frozenset(("value", "grad2", "hess22"))
-
-
 def _fast(X, Y, topo, names, moduli, gamma):
-    """The compiled path for ``names`` within ``value, grad2, hess22``; ``None`` where a
-    zero-area face needs the NumPy path (which raises or returns +inf)."""
+    """The compiled path for ``names``; ``None`` where a zero-area face needs the NumPy
+    path (which raises or returns +inf)."""
     n = topo.n_vertices
-    want_grad = "grad2" in names
-    want_hess = "hess22" in names
-    grad = np.zeros((n, 3) if want_grad else (0, 3))
-    if want_hess:
-        pat = _pattern(topo)
-        data = np.zeros(pat.nnz)
+    want = np.array([d in names for d in DERIVATIVES])
+    grads = {d: np.zeros((n, 3) if d in names else (0, 3)) for d in ("grad1", "grad2")}
+    hess = ("hess11", "hess22", "hess12")
+    pat = _pattern(topo) if any(d in names for d in hess) else None
+    datas = {d: np.zeros(pat.nnz if d in names else 0) for d in hess}
     value = 0.0
     if moduli is not None:
         mu, lam = moduli
-        fs = pat.face_slots if want_hess else np.zeros((0, 9, 9), np.int32)
+        fs = pat.face_slots if pat is not None else np.zeros((0, 9, 9), np.int32)
         v, bad = _nb_membrane(X, Y, topo.F, 0.5 * mu, 0.25 * lam, 0.5 * mu + 0.25 * lam, mu + 0.25 * lam,
-                              grad, data if want_hess else np.zeros(0), fs, 1.0, want_grad, want_hess)
+                              1.0, grads["grad1"], grads["grad2"], datas["hess11"], datas["hess22"],
+                              datas["hess12"], fs, want)
         if bad != -1:
             return None
         value += v
     if gamma is not None:
         flaps = topo.edge_flaps[topo.interior_edges]
-        theta = np.empty(flaps.shape[0])
-        w = np.empty(flaps.shape[0])
-        if _nb_hinge_reference(X, flaps, theta, w) != -1:
-            return None
-        hs = pat.hinge_slots if want_hess else np.zeros((0, 12, 12), np.int32)
-        v, bad = _nb_bending(Y, flaps, theta, w, grad, data if want_hess else np.zeros(0), hs,
-                             gamma, want_grad, want_hess)
+        hs = pat.hinge_slots if pat is not None else np.zeros((0, 12, 12), np.int32)
+        v, bad = _nb_bending(X, Y, flaps, gamma, grads["grad1"], grads["grad2"], datas["hess11"],
+                             datas["hess22"], datas["hess12"], hs, want)
         if bad != -1:
             return None
         value += gamma * v
     out = {}
-    if "value" in names:
-        out["value"] = float(value)
-    if want_grad:
-        out["grad2"] = grad
-    if want_hess:
-        out["hess22"] = pat.matrix(data)
+    for d in names:
+        if d == "value":
+            out[d] = float(value)
+        elif d in grads:
+            out[d] = grads[d]
+        else:
+            out[d] = pat.matrix(datas[d])
     return out
 
 
-def _evaluate(X, Y, topo, names, moduli, gamma):
+def _evaluate(X, Y, topo, names, moduli, gamma, compiled=True):
     """Shared driver of the three energies (``moduli=None``: no membrane, ``gamma=None``: no
-    bending). Uses the compiled kernels for the simulation path, the NumPy twins otherwise."""
+    bending). Runs the compiled kernels, or (``compiled=False``, and wherever a zero-area
+    face makes the energy infinite or undefined) the NumPy twins."""
     single = names is None
     names = names or ("value",)
-    if _FAST.issuperset(names):
+    if compiled:
         out = _fast(X, Y, topo, names, moduli, gamma)
         if out is not None:
             return out["value"] if single else out

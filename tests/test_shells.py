@@ -127,23 +127,105 @@ def test_dihedral_angle_derivatives_taylor_and_values():
     assert np.allclose(torque, 0, atol=1e-13)
 
 
-@pytest.mark.parametrize("energy", ENERGIES)
-def test_compiled_path_matches_numpy_twin(energy):
-    X, Y, F = CONFIGS["random"]
-    E = ENERGIES[energy]
+# (moduli, gamma) of _evaluate: membrane only, hinge only, both
+TERMS = {"membrane": ((1.3, 0.7), None), "bending": (None, 1.0), "shell": ((1.0, 2.0), 0.05)}
+SUBSETS = [ALL, ("value",), ("grad1",), ("grad2",), ("hess11",), ("hess22",), ("hess12",),
+           ("value", "grad2", "hess22"), ("grad1", "hess12"), ("value", "grad1", "hess11")]
+
+
+def _assert_same(fast, slow, names, rtol):
+    """Relative to the size of every output, or absolute where it is rounding noise below
+    1 (the value and gradients at rest; the meshes have unit size and moduli)."""
+    assert set(fast) == set(slow) == set(names)
+    for key in names:
+        a, b = fast[key], slow[key]
+        if key == "value":
+            assert abs(a - b) <= rtol * max(abs(b), 1.0), key
+        elif key.startswith("grad"):
+            assert a.shape == b.shape and np.abs(a - b).max() <= rtol * max(np.abs(b).max(), 1.0), key
+        else:
+            assert a.shape == b.shape and np.shares_memory(a.indices, b.indices), key
+            assert np.abs(a.data - b.data).max() <= rtol * max(np.abs(b.data).max(), 1.0), key
+
+
+@pytest.mark.parametrize("config", CONFIGS)
+@pytest.mark.parametrize("terms", TERMS)
+def test_compiled_path_matches_numpy_twin(terms, config):
+    """The kernels (one pass per element for every requested output) against the NumPy
+    formulas, for all six outputs at once and for subsets (every combination of flags)."""
+    X, Y, F = CONFIGS[config]
     topo = ddg.Topology(F)
-    fast = E(X, Y, topo, derivatives=("value", "grad2", "hess22"))
-    slow = E(X, Y, topo, derivatives=ALL)  # grad1 forces the NumPy twins
-    assert np.isclose(fast["value"], slow["value"], rtol=1e-13)
-    assert np.allclose(fast["grad2"], slow["grad2"], rtol=1e-12, atol=1e-12)
-    assert abs(fast["hess22"] - slow["hess22"]).max() < 1e-11 * abs(slow["hess22"]).max()
-    assert E(X, Y, topo) == pytest.approx(slow["value"], rel=1e-13)
-    # the reference angles and weights of the kernel against their NumPy twins
+    moduli, gamma = TERMS[terms]
+    for names in SUBSETS:
+        fast = shells._evaluate(X, Y, topo, names, moduli, gamma)
+        slow = shells._evaluate(X, Y, topo, names, moduli, gamma, compiled=False)
+        _assert_same(fast, slow, names, 1e-12)
+    value = shells._evaluate(X, Y, topo, None, moduli, gamma, compiled=False)
+    assert abs(shells._evaluate(X, Y, topo, None, moduli, gamma) - value) <= 1e-13 * max(value, 1.0)
+
+
+@pytest.mark.parametrize("pair", [("finger0.ply", "finger1.ply"), ("square4.ply", "square4_bent.ply"),
+                                  ("plate121.ply", "plate121_rolledA.ply")])
+def test_compiled_path_matches_numpy_twin_on_real_shells(pair):
+    X, F = ddg.load_mesh(shared_mesh_path("../shells/" + pair[0]))
+    Y, _ = ddg.load_mesh(shared_mesh_path("../shells/" + pair[1]))
+    topo = ddg.Topology(F)
+    for moduli, gamma in TERMS.values():
+        fast = shells._evaluate(X, Y, topo, ALL, moduli, gamma)
+        slow = shells._evaluate(X, Y, topo, ALL, moduli, gamma, compiled=False)
+        _assert_same(fast, slow, ALL, 1e-12)
+    # the public function takes the compiled path
+    out = shells.shell_energy(X, Y, topo, 1.0, 2.0, 0.05, derivatives=ALL)
+    _assert_same(out, shells._evaluate(X, Y, topo, ALL, (1.0, 2.0), 0.05), ALL, 0.0)
+
+
+def test_compiled_hinge_helpers_match_numpy_twins():
+    X, _, F = CONFIGS["random"]
+    topo = ddg.Topology(F)
     fl = topo.edge_flaps[topo.interior_edges]
-    th, w = np.empty(len(fl)), np.empty(len(fl))
-    assert shells._nb_hinge_reference(X, fl, th, w) == -1
-    assert np.allclose(th, ddg.dihedral_angles(X, topo, signed=True)[topo.interior_edges], atol=1e-14)
-    assert np.allclose(w, shells._hinge_weight(X, fl, 0)[0], rtol=1e-13)
+    th, dth, d2th = shells._hinge_derivatives(X, fl, True)
+    w, dw, d2w = shells._hinge_weight(X, fl, 2)
+    scratch = [np.empty(3) for _ in range(2)] + [np.empty((3, 3)), np.empty((3, 6)), np.empty((6, 6)),
+                                                 np.empty((9, 9))]
+    fslots = np.array([[0, 1, 2], [0, 1, 3]])
+    for h, (i, j, k, l) in enumerate(fl):
+        gv, H = np.zeros(12), np.zeros((12, 12))
+        t, wh, ok = shells._nb_dihedral(X, i, j, k, l, 2, gv, H, np.empty((7, 3)), np.empty((3, 12)),
+                                        np.empty((4, 3, 12)), np.empty((3, 3)))
+        assert ok and t == pytest.approx(th[h], abs=1e-14) and wh == pytest.approx(w[h], rel=1e-13)
+        assert np.allclose(gv, dth[h].reshape(-1), rtol=1e-12, atol=1e-13)
+        assert np.abs(H - d2th[h]).max() <= 1e-12 * np.abs(d2th[h]).max()
+        g, G = np.zeros(12), np.zeros((12, 12))
+        shells._nb_hinge_weight(X, i, j, k, l, 2, g, G, np.zeros(12), np.zeros((12, 12)), fslots, *scratch)
+        assert np.abs(g - dw[h]).max() <= 1e-12 * np.abs(dw[h]).max()
+        assert np.abs(G - d2w[h]).max() <= 1e-12 * np.abs(d2w[h]).max()
+
+
+def test_compiled_path_reports_zero_area_faces():
+    """A zero-area face stops the kernels (code ``-2 - f`` on the reference, ``f`` on the
+    deformed shell); the NumPy path then raises or returns +inf."""
+    X, Y, F = CONFIGS["flat_to_bent"]
+    topo = ddg.Topology(F)
+    fl = topo.edge_flaps[topo.interior_edges]
+    want = np.ones(6, bool)
+    pat = shells._pattern(topo)
+    n = len(X)
+
+    def run(Xc, Yc):
+        bufs = [np.zeros((n, 3)), np.zeros((n, 3))] + [np.zeros(pat.nnz) for _ in range(3)]
+        mem = shells._nb_membrane(Xc, Yc, topo.F, 0.5, 0.25, 0.75, 1.25, 1.0, *bufs, pat.face_slots, want)[1]
+        bend = shells._nb_bending(Xc, Yc, fl, 1.0, *bufs, pat.hinge_slots, want)[1]
+        return mem, bend
+
+    assert run(X, Y) == (-1, -1)
+    Yc = Y.copy()
+    Yc[F[0, 2]] = Yc[F[0, 0]]
+    mem, bend = run(X, Yc)
+    assert mem == 0 and bend >= 0 and 0 in topo.edge_faces[topo.interior_edges[bend]]
+    mem, bend = run(Yc, X)
+    assert mem == -2 and bend <= -2
+    with pytest.raises(ddg.MeshError, match="zero-area"):
+        shells.shell_energy(Yc, X, topo, derivatives=ALL)
 
 
 @pytest.mark.parametrize("config", CONFIGS)
