@@ -172,10 +172,12 @@ def christoffel_symbols(surface):
 
     Examples
     --------
+    >>> import sympy as sp
     >>> from ddg.surfaces import parametric_sphere
-    >>> G = christoffel_symbols(parametric_sphere())
-    >>> G[0, 0, 1]                       # Γ^u_{uv} = cot v
-    cos(v)/sin(v)
+    >>> S = parametric_sphere()
+    >>> G = christoffel_symbols(S)
+    >>> sp.simplify(G[0, 0, 1] - sp.cot(S.v)), sp.simplify(G[1, 0, 0] + sp.sin(S.v) * sp.cos(S.v))
+    (0, 0)
     """
     import sympy as sp
 
