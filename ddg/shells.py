@@ -17,7 +17,7 @@ argument) and the deformed shell ``V_def`` (second argument):
 * :func:`shape_operator_bending_energy` — :math:`\sum_f a_f[\alpha\operatorname{tr}((S_f -
   \tilde S_f)^2) + \beta(\operatorname{tr}(S_f - \tilde S_f))^2]`, the lecture's bending
   model, of which the hinge energy is the simplified version for isometric deformations
-  (value and ``grad2`` only).
+  (all derivatives in NumPy, Hessians on a pattern of their own).
 
 Derivatives
 -----------
@@ -1468,43 +1468,212 @@ def _evaluate(X, Y, topo, names, moduli, gamma, compiled=True):
 
 
 # --------------------------------------------------------------------------------------
-# shape-operator bending energy (value and gradient w.r.t. the deformed shell)
+# shape-operator bending energy
 # --------------------------------------------------------------------------------------
 
-def _shape_operator_quantities(X, topo, grad):
-    """Per face ``S = G^-1 H`` in the frame ``(x_1 - x_0, x_2 - x_0)`` and, with ``grad``, the
-    pieces of its derivative (see :func:`shape_operator_bending_energy`)."""
+# the 2 x 2 directions of G (p = (G11, G12, G22)) and of H (c_0, c_1, c_2: H = 2 sum_i c_i M_i)
+_SO_DG = np.array([[[1.0, 0], [0, 0]], [[0, 1], [1, 0]], [[0, 0], [0, 1]]] + [[[0.0, 0], [0, 0]]] * 3)
+_SO_DH = np.array([[[0.0, 0], [0, 0]]] * 3 + [[[2.0, 2], [2, 2]], [[2, 0], [0, 0]], [[0, 0], [0, 2]]])
+
+
+def _shape_operator_local(X, topo, order):
+    r"""The variables ``z = (p, c)`` ``(m, 6)`` of every face with their derivatives w.r.t.
+    its stencil: the corners (slots 0-2) and the vertices across its edges ``E_0, E_1, E_2``
+    (slots 3-5; a boundary edge's slot repeats the corner and carries zeros).
+
+    Returns a dict with ``z``, the area ``A`` ``(m,)``, ``G``, ``G^-1`` and ``S = G^-1 H``
+    ``(m, 2, 2)``; for ``order >= 1`` also ``dS`` ``(m, 6, 2, 2)`` (:math:`\partial S/\partial
+    z_u`), the stencil ``verts`` ``(m, 6)`` and ``Jz`` ``(m, 6, 18)`` (:math:`\partial
+    z/\partial x`, column ``3 s + d``); for ``order >= 2`` the function ``curvature(w)`` =
+    :math:`\sum_q w_q\,\partial^2 z_q/\partial x^2` ``(m, 18, 18)``.
+    :math:`c_i = 2 a \sin(\varphi_i/2)/|E_i|` is differentiated through :math:`a`,
+    :math:`|E_i|` and :math:`\varphi_i` (:func:`_area_derivatives`, :func:`_hinge_derivatives`),
+    ``p`` through :func:`_gram_jacobian` and :func:`_gram_curvature`.
+    """
     F = topo.F
+    m = F.shape[0]
+    ar = np.arange(m)
     x0, x1, x2 = X[F[:, 0]], X[F[:, 1]], X[F[:, 2]]
     B1, B2 = x1 - x0, x2 - x0
-    G = np.empty((len(F), 2, 2))
-    G[:, 0, 0] = np.einsum("fi,fi->f", B1, B1)
-    G[:, 0, 1] = G[:, 1, 0] = np.einsum("fi,fi->f", B1, B2)
-    G[:, 1, 1] = np.einsum("fi,fi->f", B2, B2)
-    A, dA, _ = _area_derivatives(x0, x1, x2, 1 if grad else 0)
-    E = np.stack([x2 - x1, x0 - x2, x1 - x0], axis=1)     # E_i opposite corner i
+    p, _ = _gram(B1, B2)
+    A, dA, HA = _area_derivatives(x0, x1, x2, order)
+    E = np.stack([x2 - x1, x0 - x2, x1 - x0], axis=1)       # E_i opposite corner i
+    head, tail = (2, 0, 1), (1, 2, 0)
     ell = np.sqrt(np.einsum("fci,fci->fc", E, E))
     inner = topo.interior_edges
     flaps = topo.edge_flaps[inner]
     where = np.full(topo.n_edges, -1)
     where[inner] = np.arange(inner.size)
-    fe = where[topo.face_edges]                            # interior index of E_i, -1 on boundary
-    theta = dihedral_angles(X, topo, signed=True)[inner]
-    dtheta = _hinge_derivatives(X, flaps, False)[1] if grad else None
-    phi = np.where(fe >= 0, theta[np.maximum(fe, 0)] if theta.size else 0.0, 0.0)
-    c = 2 * A[:, None] * np.sin(0.5 * phi) / ell           # <N_i, E_{i-1}> = 2 a sin(phi_i / 2) / |E_i|
-    H = np.empty_like(G)
-    H[:, 0, 0] = 2 * (c[:, 0] + c[:, 1])
-    H[:, 0, 1] = H[:, 1, 0] = 2 * c[:, 0]
-    H[:, 1, 1] = 2 * (c[:, 0] + c[:, 2])
-    Ginv = np.linalg.inv(G)
-    S = Ginv @ H
-    return dict(S=S, A=A, dA=dA, G=G, Ginv=Ginv, B1=B1, B2=B2, E=E, ell=ell, phi=phi, c=c, fe=fe,
-                flaps=flaps, dtheta=dtheta)
+    fe = where[topo.face_edges]                               # interior index of E_i, -1: boundary
+    interior = fe >= 0
+    fe0 = np.maximum(fe, 0)
+    theta, dth, d2th = (_hinge_derivatives(X, flaps, order >= 2) if inner.size
+                        else (np.zeros(0), None, None))
+    phi = np.where(interior, theta[fe0] if inner.size else 0.0, 0.0)
+    sn, cs = np.sin(0.5 * phi), np.cos(0.5 * phi)
+    c = 2 * A[:, None] * sn / ell
+    G = np.stack([p[:, 0], p[:, 1], p[:, 1], p[:, 2]], axis=1).reshape(m, 2, 2)
+    Hs = np.empty((m, 2, 2))
+    Hs[:, 0, 0] = 2 * (c[:, 0] + c[:, 1])
+    Hs[:, 0, 1] = Hs[:, 1, 0] = 2 * c[:, 0]
+    Hs[:, 1, 1] = 2 * (c[:, 0] + c[:, 2])
+    Gi = np.linalg.inv(G)
+    S = Gi @ Hs
+    out = dict(z=np.concatenate([p, c], axis=1), A=A, G=G, Gi=Gi, S=S)
+    if order == 0:
+        return out
+    # dS / dz_u = G^-1 (dH_u - dG_u S)   (m, 6, 2, 2)
+    out["dS"] = Gi[:, None] @ (_SO_DH[None] - _SO_DG[None] @ S[:, None])
+    # stencil: the flap vertex outside the face sits in slot 3 + i; slot of every flap vertex
+    verts = np.concatenate([F, F], axis=1)
+    slot = np.zeros((m, 3, 4), dtype=np.int64)
+    if inner.size:
+        fl = flaps[fe0]                                       # (m, 3, 4)
+        in_face = fl[:, :, :, None] == F[:, None, None, :]    # (m, 3, 4, 3)
+        slot = np.where(in_face.any(axis=3), np.argmax(in_face, axis=3), 3 + np.arange(3)[None, :, None])
+        outside = np.where(~in_face.any(axis=3), fl, -1).max(axis=2)
+        verts[:, 3:] = np.where(interior, outside, F)
+    # first derivatives: c_a, c_l, c_phi
+    ca = np.where(interior, 2 * sn / ell, 0.0)
+    cl = np.where(interior, -c / ell, 0.0)
+    cp = np.where(interior, A[:, None] * cs / ell, 0.0)
+    dA18 = np.zeros((m, 18))
+    dA18[:, :9] = dA.reshape(m, 9)
+    dl = np.zeros((m, 3, 18))
+    dphi = np.zeros((m, 3, 18))
+    phidx = np.zeros((m, 3, 12), dtype=np.int64)             # local dof of every flap dof
+    for i in range(3):
+        u = E[:, i] / ell[:, i, None]
+        dl[:, i, 3 * head[i]:3 * head[i] + 3] += u
+        dl[:, i, 3 * tail[i]:3 * tail[i] + 3] -= u
+        phidx[:, i] = (3 * slot[:, i, :, None] + np.arange(3)).reshape(m, 12)
+        if inner.size:
+            dphi[ar[:, None], i, phidx[:, i]] = (dth[fe0[:, i]].reshape(m, 12)
+                                                 * interior[:, i, None])
+    Jz = np.zeros((m, 6, 18))
+    Jz[:, :3, :9] = _gram_jacobian(B1, B2)
+    Jz[:, 3:] = ca[:, :, None] * dA18[:, None, :] + cl[:, :, None] * dl + cp[:, :, None] * dphi
+    out.update(verts=verts, Jz=Jz)
+    if order < 2:
+        return out
+    # second derivatives of c = 2 a sin(phi/2) / l  (c_aa = 0)
+    cal = np.where(interior, -2 * sn / ell**2, 0.0)
+    cap = np.where(interior, cs / ell, 0.0)
+    cll = np.where(interior, 4 * A[:, None] * sn / ell**3, 0.0)
+    clp = np.where(interior, -A[:, None] * cs / ell**2, 0.0)
+    cpp = np.where(interior, -A[:, None] * sn / (2 * ell), 0.0)
+
+    def curvature(w):
+        H = np.zeros((m, 18, 18))
+        H[:, :9, :9] = _gram_curvature(w[:, :3])
+        for i in range(3):
+            wi = w[:, 3 + i]
+            a_, l_, p_ = dA18, dl[:, i], dphi[:, i]
+
+            def sym(u, v, coef):
+                return (coef * wi)[:, None, None] * (u[:, :, None] * v[:, None, :] + v[:, :, None] * u[:, None, :])
+
+            H += sym(a_, l_, cal[:, i]) + sym(a_, p_, cap[:, i]) + sym(l_, p_, clp[:, i])
+            H += (wi * cll[:, i])[:, None, None] * l_[:, :, None] * l_[:, None, :]
+            H += (wi * cpp[:, i])[:, None, None] * p_[:, :, None] * p_[:, None, :]
+            H[:, :9, :9] += (wi * ca[:, i])[:, None, None] * HA
+            # d^2 |E| = (I - u u^T) / |E| on (head, head), (tail, tail); minus on the mixed blocks
+            u = E[:, i] / ell[:, i, None]
+            P = (wi * cl[:, i] / ell[:, i])[:, None, None] * (_I3 - u[:, :, None] * u[:, None, :])
+            hh, tt = slice(3 * head[i], 3 * head[i] + 3), slice(3 * tail[i], 3 * tail[i] + 3)
+            H[:, hh, hh] += P
+            H[:, tt, tt] += P
+            H[:, hh, tt] -= P
+            H[:, tt, hh] -= P
+            if inner.size:
+                idx = phidx[:, i]
+                H[ar[:, None, None], idx[:, :, None], idx[:, None, :]] += (
+                    (wi * cp[:, i])[:, None, None] * d2th[fe0[:, i]])
+        return H
+
+    out["curvature"] = curvature
+    return out
+
+
+def _shape_operator_energy(X, Y, topo, alpha, beta, names):
+    r"""The value and the outputs ``names`` of :func:`shape_operator_bending_energy` by the
+    chain rule :math:`x \to z = (p, c) \to S = G^{-1}H \to W_f = a_f\,\Psi(S_f, \tilde S_f)`."""
+    want = set(names)
+    need1 = bool(want & {"grad1", "hess11", "hess12"})
+    need2 = bool(want & {"grad2", "hess22", "hess12"})
+    ref = _shape_operator_local(X, topo, (2 if "hess11" in want else 1) if need1 else 0)
+    dfm = _shape_operator_local(Y, topo, (2 if "hess22" in want else 1) if need2 else 0)
+    m = topo.n_faces
+    n = topo.n_vertices
+    parts = {}
+    a = ref["A"]
+    D = ref["S"] - dfm["S"]
+    trD = D[:, 0, 0] + D[:, 1, 1]
+    psi = alpha * np.einsum("fab,fba->f", D, D) + beta * trD**2
+    out = {"value": float(np.sum(a * psi))}
+    if not (need1 or need2):
+        return out
+    P0 = 2 * alpha * D.transpose(0, 2, 1) + 2 * beta * trD[:, None, None] * _I3[:2, :2]
+
+    def quad(dSu, dSv):   # Psi_SS[dS_u, dS_v] = 2 alpha tr(dS_u dS_v) + 2 beta tr dS_u tr dS_v
+        tr_u = dSu[..., 0, 0] + dSu[..., 1, 1]
+        tr_v = dSv[..., 0, 0] + dSv[..., 1, 1]
+        return (2 * alpha * np.einsum("fuab,fvba->fuv", dSu, dSv)
+                + 2 * beta * tr_u[:, :, None] * tr_v[:, None, :])
+
+    def second(side):     # <P0, d^2 S / dz_u dz_v>, d^2 S = -G^-1 (dG_v dS_u + dG_u dS_v)
+        T = -side["Gi"][:, None, None] @ (_SO_DG[None, None, :] @ side["dS"][:, :, None])   # (m, u, v)
+        T = T + T.transpose(0, 2, 1, 3, 4)
+        return np.einsum("fab,fuvab->fuv", P0, T)
+
+    # a = sqrt(det G) / 2 through p = (a, b, c): da/dp = (c, -2b, a) / (4 sqrt g)
+    q = ref["z"][:, :3]
+    rg = 2 * a
+    dg = np.stack([q[:, 2], -2 * q[:, 1], q[:, 0]], axis=1)
+    da = np.zeros((m, 6))
+    da[:, :3] = dg / (4 * rg)[:, None]
+    if need1:
+        psi_z = np.einsum("fab,fuab->fu", P0, ref["dS"])
+        phi_z = da * psi[:, None] + a[:, None] * psi_z
+    if need2:
+        psi_zt = -np.einsum("fab,fuab->fu", P0, dfm["dS"])
+        phi_zt = a[:, None] * psi_zt
+    if "grad1" in want:
+        parts["grad1"] = np.einsum("fu,fus->fs", phi_z, ref["Jz"])
+    if "grad2" in want:
+        parts["grad2"] = np.einsum("fu,fus->fs", phi_zt, dfm["Jz"])
+    if "hess11" in want:
+        daa = np.zeros((m, 6, 6))
+        daa[:, :3, :3] = (_M[None] / (4 * rg)[:, None, None]
+                          - dg[:, :, None] * dg[:, None, :] / (8 * rg**3)[:, None, None])
+        Hz = (daa * psi[:, None, None] + da[:, :, None] * psi_z[:, None, :] + psi_z[:, :, None] * da[:, None, :]
+              + a[:, None, None] * (quad(ref["dS"], ref["dS"]) + second(ref)))
+        J = ref["Jz"]
+        parts["hess11"] = J.transpose(0, 2, 1) @ Hz @ J + ref["curvature"](phi_z)
+    if "hess22" in want:
+        Hz = a[:, None, None] * (quad(dfm["dS"], dfm["dS"]) - second(dfm))
+        J = dfm["Jz"]
+        parts["hess22"] = J.transpose(0, 2, 1) @ Hz @ J + dfm["curvature"](phi_zt)
+    if "hess12" in want:
+        Hz = da[:, :, None] * psi_zt[:, None, :] - a[:, None, None] * quad(ref["dS"], dfm["dS"])
+        parts["hess12"] = ref["Jz"].transpose(0, 2, 1) @ Hz @ dfm["Jz"]
+    for name, P in parts.items():
+        if name.startswith("grad"):
+            verts = (ref if name == "grad1" else dfm)["verts"]
+            out[name] = _vertex_sum(n, verts, P.reshape(m, 6, 3))
+        else:
+            vr = ref["verts"] if name != "hess22" else dfm["verts"]
+            vc = dfm["verts"] if name != "hess11" else ref["verts"]
+            rows = (3 * vr[:, :, None] + np.arange(3)).reshape(m, 18)
+            cols = (3 * vc[:, :, None] + np.arange(3)).reshape(m, 18)
+            R = np.broadcast_to(rows[:, :, None], P.shape).reshape(-1)
+            C = np.broadcast_to(cols[:, None, :], P.shape).reshape(-1)
+            out[name] = sp.coo_matrix((P.reshape(-1), (R, C)), shape=(3 * n, 3 * n)).tocsr()
+    return out
 
 
 def shape_operator_bending_energy(V_ref, V_def, F, alpha=0.0, beta=1.0, *, derivatives=None):
-    r"""The shape-operator bending energy of lecture 004 §4.4, value and :math:`\partial_2 W`.
+    r"""The shape-operator bending energy of lecture 004 §4.4 and its derivatives.
 
     .. math::
         W_{\mathrm{bend}}[S, \tilde S] = \sum_f a_f\Bigl[\alpha\operatorname{tr}\bigl((S_f -
@@ -1518,9 +1687,6 @@ def shape_operator_bending_energy(V_ref, V_def, F, alpha=0.0, beta=1.0, *, deriv
     :math:`\operatorname{tr}(D^2)` do not depend on that frame). Usually
     :math:`\alpha\in\{0, 1\}`, :math:`\beta = 1 - \alpha`.
 
-    Only ``"value"`` and ``"grad2"`` are implemented; :math:`\partial_1 W` and the Hessian
-    blocks are left open (use :func:`bending_energy` for a bending term with all of them).
-
     Parameters
     ----------
     V_ref, V_def : (n, 3) array_like
@@ -1528,32 +1694,52 @@ def shape_operator_bending_energy(V_ref, V_def, F, alpha=0.0, beta=1.0, *, deriv
     alpha, beta : float
         Non-negative weights.
     derivatives : str or tuple of str, optional
-        ``"value"`` and/or ``"grad2"``; ``None`` returns the value.
+        Names from :data:`DERIVATIVES` (as for :func:`shell_energy`); ``None`` returns the
+        value.
 
     Returns
     -------
     W : float, or dict
         Dimensionless (scale-invariant: :math:`S` scales like 1/length, :math:`a_f` like
-        length²); gradient ``(n, 3)``, units 1/length.
+        length²); gradients ``(n, 3)``, units 1/length; Hessians ``(3n, 3n)`` CSR, units
+        1/length². Their pattern is wider than that of :func:`shell_energy` (a face couples
+        the vertices across its three edges, which need not share a face or a flap), so they
+        are assembled from COO triplets on every call, not on the cached pattern.
 
     Raises
     ------
     MeshError
         Bad input, zero-area faces on either shell (the shape operator is undefined there).
     ValueError
-        Bad weights or derivative names (including the ones left open).
+        Bad weights or derivative names.
 
     Notes
     -----
     With :math:`E_i` the edge opposite corner :math:`i`, :math:`\varphi_i` its signed
     dihedral angle (0 on the boundary) and :math:`c_i = \langle N_i, E_{i-1}\rangle = 2a_f
-    \sin(\varphi_i/2)/|E_i|`, :math:`H_f = 2\sum_i c_i M_i`. For :math:`D = S - \tilde S` and
-    :math:`P = \partial W_f/\partial\tilde S = -a_f(2\alpha D^\top + 2\beta\operatorname{tr}D\,
-    \mathbb 1)`: :math:`\partial W_f/\partial\tilde G = -\tilde G^{-1}P\tilde S^\top`
-    (through :math:`\tilde G = \tilde B^\top\tilde B`, :math:`\partial/\partial\tilde B =
-    \tilde B(Q + Q^\top)`), :math:`\partial W_f/\partial\tilde c_i = 2\langle\tilde G^{-1}P,
-    M_i\rangle`, and :math:`\tilde c_i` is differentiated through :math:`\tilde a_f`,
-    :math:`|\tilde E_i|` and :math:`\tilde\varphi_i` (:func:`dihedral_angle_derivatives`).
+    \sin(\varphi_i/2)/|E_i|`, :math:`H_f = 2\sum_i c_i M_i` (:math:`M_0 = \bigl(\begin{smallmatrix}
+    1 & 1\\ 1 & 1\end{smallmatrix}\bigr)`, :math:`M_1 = e_1e_1^\top`, :math:`M_2 = e_2e_2^\top`).
+
+    All derivatives run through the six variables :math:`z = (G_{11}, G_{12}, G_{22}, c_0,
+    c_1, c_2)` of a face, which depend on its corners and on the three vertices across its
+    edges: with :math:`\Psi(S, \tilde S) = \alpha\operatorname{tr}(D^2) + \beta(\operatorname{tr}
+    D)^2`, :math:`\partial_S\Psi = 2\alpha D^\top + 2\beta\operatorname{tr}D\,\mathbb 1`,
+    :math:`\partial^2\Psi[U, V] = 2\alpha\operatorname{tr}(UV) + 2\beta\operatorname{tr}U
+    \operatorname{tr}V` (and minus that across the two arguments),
+    :math:`\partial_u S = G^{-1}(\partial_u H - \partial_u G\,S)`,
+    :math:`\partial_u\partial_v S = -G^{-1}(\partial_v G\,\partial_u S + \partial_u G\,
+    \partial_v S)`, :math:`W_f = a_f(G)\Psi` and :math:`c = 2a\sin(\varphi/2)/|E|`
+    differentiated twice in :math:`(a, |E|, \varphi)`; then :math:`\partial^2 W = J^\top
+    (\partial_z^2 W) J + \sum_q \partial_{z_q}W\,\partial^2 z_q` for each block.
+
+    The Hessian :math:`\partial_2^2 W` at :math:`\tilde S = S` is positive semi-definite for
+    :math:`\alpha = 0`, and for every weight on a flat or umbilic (:math:`S_f \propto
+    \mathbb 1`) shell; for :math:`\alpha > 0` on a curved, non-umbilic shell it is not, and
+    :math:`W < 0` occurs next to :math:`\tilde S = S`: a variation of :math:`\tilde S =
+    \tilde G^{-1}\tilde H` changes the metric it is self-adjoint for, so :math:`D` is in
+    general self-adjoint for neither metric and :math:`\operatorname{tr}(D^2)` is not a
+    squared norm (measured on a jittered icosphere, :math:`\alpha = 1, \beta = 0`: a
+    direction with :math:`W \approx -1.3\,\epsilon^2`).
 
     Examples
     --------
@@ -1564,59 +1750,20 @@ def shape_operator_bending_energy(V_ref, V_def, F, alpha=0.0, beta=1.0, *, deriv
     >>> W = ddg.shells.shape_operator_bending_energy(V, 2 * V, F)  # (tr S - tr S~)^2 ~ (2 - 1)^2
     >>> bool(abs(W - 4 * np.pi) < 0.2)
     True
+    >>> out = ddg.shells.shape_operator_bending_energy(V, 2 * V, F, derivatives=("grad1", "hess22"))
+    >>> out["grad1"].shape, out["hess22"].shape
+    ((162, 3), (486, 486))
     """
     alpha = _positive_scalar(alpha, "alpha", allow_zero=True)
     beta = _positive_scalar(beta, "beta", allow_zero=True)
     names = _check_derivatives(derivatives)
-    if names is not None and not set(names) <= {"value", "grad2"}:
-        raise ValueError(f"shape_operator_bending_energy implements 'value' and 'grad2' only "
-                         f"(the other derivatives are left open), got {derivatives!r}")
     X, Y, topo = _shells(V_ref, V_def, F)
     _check_hinge_faces(X, topo, "the shape operator", MeshError)
     _check_hinge_faces(Y, topo, "the shape operator of the deformed shell", MeshError)
-    want_grad = names is not None and "grad2" in names
-    ref = _shape_operator_quantities(X, topo, False)
-    dfm = _shape_operator_quantities(Y, topo, want_grad)
-    a = ref["A"]
-    D = ref["S"] - dfm["S"]
-    trD = D[:, 0, 0] + D[:, 1, 1]
-    trD2 = np.einsum("fab,fba->f", D, D)
-    value = float(np.sum(a * (alpha * trD2 + beta * trD * trD)))
+    out = _shape_operator_energy(X, Y, topo, alpha, beta, names or ("value",))
     if names is None:
-        return value
-    out = {}
-    if "value" in names:
-        out["value"] = value
-    if want_grad:
-        n = topo.n_vertices
-        Fc = topo.F
-        P = -a[:, None, None] * (2 * alpha * D.transpose(0, 2, 1) + 2 * beta * trD[:, None, None] * _I3[:2, :2])
-        Gi, St = dfm["Ginv"], dfm["S"]
-        Q = -Gi @ P @ St.transpose(0, 2, 1)
-        Bm = np.stack([dfm["B1"], dfm["B2"]], axis=2)           # (m, 3, 2)
-        gB = Bm @ (Q + Q.transpose(0, 2, 1))
-        R = Gi @ P
-        wc = 2 * np.stack([R[:, 0, 0] + R[:, 0, 1] + R[:, 1, 0] + R[:, 1, 1], R[:, 0, 0], R[:, 1, 1]], axis=1)
-        A, ell, phi, c = dfm["A"], dfm["ell"], dfm["phi"], dfm["c"]
-        gA = np.sum(wc * 2 * np.sin(0.5 * phi) / ell, axis=1)
-        g = gA[:, None, None] * dfm["dA"]                          # (m, 3 corners, 3)
-        g[:, 1] += gB[:, :, 0]
-        g[:, 2] += gB[:, :, 1]
-        g[:, 0] -= gB[:, :, 0] + gB[:, :, 1]
-        gl = (wc * (-c / ell))[:, :, None] * dfm["E"] / ell[:, :, None]   # dW/d|E_i| * E_i/|E_i|
-        # E_0 = x2 - x1, E_1 = x0 - x2, E_2 = x1 - x0
-        for i, (head, tail) in enumerate(((2, 1), (0, 2), (1, 0))):
-            g[:, head] += gl[:, i]
-            g[:, tail] -= gl[:, i]
-        grad = _vertex_sum(n, Fc, g)
-        fe = dfm["fe"]
-        kphi = wc * A[:, None] * np.cos(0.5 * phi) / ell
-        inner = fe >= 0
-        k_e = np.bincount(fe[inner], weights=kphi[inner], minlength=dfm["flaps"].shape[0])
-        if k_e.size:
-            grad += _vertex_sum(n, dfm["flaps"], k_e[:, None, None] * dfm["dtheta"])
-        out["grad2"] = grad
-    return out
+        return out["value"]
+    return {d: out[d] for d in names}
 
 
 # --------------------------------------------------------------------------------------

@@ -440,48 +440,185 @@ def test_no_nan_escapes_near_degenerate_deformations():
 
 
 # --------------------------------------------------------------------------------------
-# the shape-operator bending energy (value and grad2)
+# the shape-operator bending energy
 # --------------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("config", ["random", "curved_rest", "flat_to_bent", "bent_to_flat"])
-@pytest.mark.parametrize("weights", [(0.0, 1.0), (1.0, 0.0), (0.3, 0.7)])
-def test_shape_operator_energy_taylor(config, weights):
+SO = shells.shape_operator_bending_energy
+SO_WEIGHTS = [(0.0, 1.0), (1.0, 0.0), (0.3, 0.7)]
+
+
+@pytest.mark.parametrize("config", CONFIGS)
+@pytest.mark.parametrize("weights", SO_WEIGHTS)
+@pytest.mark.parametrize("arg", [1, 2])
+def test_shape_operator_energy_taylor(config, weights, arg):
     X, Y, F = CONFIGS[config]
-    out = shells.shape_operator_bending_energy(X, Y, F, *weights, derivatives=("value", "grad2"))
-    v = _direction(X, 21)
-    dW = float(np.sum(out["grad2"] * v))
-    r = [abs(shells.shape_operator_bending_energy(X, Y + eps * v, F, *weights) - out["value"] - eps * dW)
+    topo = ddg.Topology(F)
+    out = SO(X, Y, topo, *weights, derivatives=ALL)
+    v = _direction(X, 21 + arg)
+    dW = float(np.sum(out[f"grad{arg}"] * v))
+    vHv = float(v.reshape(-1) @ (out[f"hess{arg}{arg}"] @ v.reshape(-1)))
+    r1, r2 = [], []
+    for eps in EPS:
+        args = [X, Y]
+        args[arg - 1] = args[arg - 1] + eps * v
+        d = SO(*args, topo, *weights) - out["value"]
+        r1.append(abs(d - eps * dW))
+        r2.append(abs(d - eps * dW - 0.5 * eps**2 * vHv))
+    assert _slope(EPS, r1) >= 1.9, r1
+    assert _slope(EPS, r2) >= 2.9, r2
+
+
+@pytest.mark.parametrize("config", CONFIGS)
+@pytest.mark.parametrize("weights", SO_WEIGHTS)
+def test_shape_operator_energy_mixed_block(config, weights):
+    X, Y, F = CONFIGS[config]
+    topo = ddg.Topology(F)
+    out = SO(X, Y, topo, *weights, derivatives=("grad1", "grad2", "hess12"))
+    v = _direction(X, 31)
+    lin = (out["hess12"].T @ v.reshape(-1)).reshape(-1, 3)
+    r = [np.abs(SO(X + eps * v, Y, topo, *weights, derivatives="grad2")["grad2"] - out["grad2"] - eps * lin).max()
          for eps in EPS]
     assert _slope(EPS, r) >= 1.9, r
+    w = _direction(X, 32)
+    lin = (out["hess12"] @ w.reshape(-1)).reshape(-1, 3)
+    r = [np.abs(SO(X, Y + eps * w, topo, *weights, derivatives="grad1")["grad1"] - out["grad1"] - eps * lin).max()
+         for eps in EPS]
+    assert _slope(EPS, r) >= 1.9, r
+
+
+@pytest.mark.parametrize("config", CONFIGS)
+def test_shape_operator_energy_symmetry_and_subsets(config):
+    X, Y, F = CONFIGS[config]
+    out = SO(X, Y, F, 0.3, 0.7, derivatives=ALL)
+    for key in ("hess11", "hess22"):
+        H = out[key]
+        assert H.shape == (3 * len(X), 3 * len(X))
+        assert abs(H - H.T).max() <= 1e-12 * abs(H).max(), key
+    # every output is the same whichever others are asked for
+    for key in ALL:
+        alone = SO(X, Y, F, 0.3, 0.7, derivatives=key)
+        assert list(alone) == [key]
+        if key == "value":
+            assert alone[key] == out[key]
+        elif key.startswith("grad"):
+            assert np.array_equal(alone[key], out[key])
+        else:
+            assert abs(alone[key] - out[key]).max() == 0
+    assert SO(X, Y, F, 0.3, 0.7) == out["value"]
+
+
+@pytest.mark.parametrize("config", ["curved_rest", "flat_rest"])
+def test_shape_operator_energy_rest_state(config):
+    """At S~ = S: W = 0, both gradients 0, d2^2 W PSD for alpha = 0 (and, on a flat shell,
+    for every weight) with the rigid motions in its kernel."""
+    X, _, F = CONFIGS[config]
+    for weights in SO_WEIGHTS:
+        out = SO(X, X, F, *weights, derivatives=ALL)
+        assert out["value"] == 0.0
+        assert np.abs(out["grad1"]).max() < 1e-12 and np.abs(out["grad2"]).max() < 1e-12
+        lam = np.linalg.eigvalsh(out["hess22"].toarray())
+        assert lam.max() > 0
+        if weights[0] == 0.0 or config == "flat_rest":
+            assert lam.min() >= -1e-10 * lam.max(), weights
+        assert np.sum(np.abs(lam) < 1e-9 * lam.max()) >= 6       # translations and rotations
+    # on the round sphere (umbilic: S_f ~ 1) every weight gives a PSD Hessian
+    V, Fs = ddg.icosphere(1)
+    for weights in SO_WEIGHTS:
+        lam = np.linalg.eigvalsh(SO(V, V, Fs, *weights, derivatives="hess22")["hess22"].toarray())
+        assert lam.min() >= -1e-10 * lam.max(), weights
+
+
+def test_shape_operator_energy_negative_near_a_curved_rest_for_alpha():
+    """alpha > 0 on a curved non-umbilic shell: tr(D^2) of the non-symmetric D is not a
+    squared norm; along the lowest eigenvector of d2^2 W the energy is negative, and
+    W ~ eps^2 lambda_min / 2 there (the Hessian is the true second derivative)."""
+    X, _, F = CONFIGS["curved_rest"]
+    H = SO(X, X, F, 1.0, 0.0, derivatives="hess22")["hess22"].toarray()
+    lam, U = np.linalg.eigh(H)
+    assert lam[0] < -1e-3 * lam[-1]
+    v = U[:, 0].reshape(-1, 3)
+    for eps in (1e-3, 1e-4):
+        W = SO(X, X + eps * v, F, 1.0, 0.0)
+        assert W < 0
+        assert W == pytest.approx(0.5 * eps**2 * lam[0], rel=10 * eps)
+
+
+def test_shape_operator_energy_invariances():
+    X, Y, F = CONFIGS["random"]
+    rng = np.random.default_rng(9)
+    R1, R2 = random_rotation(rng), random_rotation(rng)
+    W = SO(X, Y, F, 0.5, 0.5)
+    assert W > 0
+    assert SO(X, Y @ R2.T + 1.0, F, 0.5, 0.5) == pytest.approx(W, rel=1e-12)
+    assert SO(X @ R1.T - 2.0, Y, F, 0.5, 0.5) == pytest.approx(W, rel=1e-12)
+    out = SO(X, Y, F, 0.5, 0.5, derivatives=ALL)
+    for key, P in (("grad1", X), ("grad2", Y)):
+        g = out[key]
+        assert np.abs(g.sum(axis=0)).max() < 1e-11 * np.abs(g).max(), key
+        assert np.abs(np.cross(P, g).sum(axis=0)).max() < 1e-11 * np.abs(g).max(), key
+    # translations are in the kernel of every Hessian block, from either side
+    n = len(X)
+    for d in range(3):
+        t = np.zeros((n, 3))
+        t[:, d] = 1.0
+        t = t.reshape(-1)
+        for key in ("hess11", "hess22", "hess12"):
+            H = out[key]
+            scale = abs(H).max()
+            assert np.abs(H @ t).max() < 1e-11 * scale * n, key
+            assert np.abs(H.T @ t).max() < 1e-11 * scale * n, key
+    # scale-invariant energy: gradients ~ 1/c, Hessians ~ 1/c^2
+    c = 2.5
+    sc = SO(c * X, c * Y, F, 0.5, 0.5, derivatives=ALL)
+    assert sc["value"] == pytest.approx(W, rel=1e-12)
+    for key in ("grad1", "grad2"):
+        assert np.allclose(sc[key], out[key] / c, rtol=1e-10, atol=1e-12 * np.abs(out[key]).max())
+    for key in ("hess11", "hess22", "hess12"):
+        assert abs(sc[key] - out[key] / c**2).max() < 1e-10 * abs(out[key]).max()
+    # a face permutation (corners rolled: another frame, the same S_f up to similarity)
+    Fr = np.roll(F, 1, axis=1)
+    alt = SO(X, Y, Fr, 0.5, 0.5, derivatives=ALL)
+    assert alt["value"] == pytest.approx(W, rel=1e-12)
+    for key in ("grad1", "grad2"):
+        assert np.allclose(alt[key], out[key], rtol=1e-10, atol=1e-11 * np.abs(out[key]).max())
+    for key in ("hess11", "hess22", "hess12"):
+        assert abs(alt[key] - out[key]).max() < 1e-10 * abs(out[key]).max()
 
 
 def test_shape_operator_energy_identities():
     X, Y, F = CONFIGS["random"]
     topo = ddg.Topology(F)
-    S = shells._shape_operator_quantities(X, topo, False)["S"]
+    S = shells._shape_operator_local(X, topo, 0)["S"]
     assert np.allclose(S, ddg.triangle_shape_operators(X, F), rtol=1e-12, atol=1e-12)
-    E = shells.shape_operator_bending_energy
-    rest = E(X, X, F, 0.5, 0.5, derivatives=("value", "grad2"))
+    rest = SO(X, X, F, 0.5, 0.5, derivatives=("value", "grad2"))
     assert rest["value"] == 0.0 and np.abs(rest["grad2"]).max() < 1e-12
-    W = E(X, Y, F, 0.5, 0.5)
-    assert W > 0
-    rng = np.random.default_rng(9)
-    R = random_rotation(rng)
-    assert E(X, Y @ R.T + 1.0, F, 0.5, 0.5) == pytest.approx(W, rel=1e-12)
-    assert E(2.5 * X, 2.5 * Y, F, 0.5, 0.5) == pytest.approx(W, rel=1e-12)  # scale-invariant
-    g = E(X, Y, F, 0.5, 0.5, derivatives="grad2")["grad2"]
-    assert np.abs(g.sum(axis=0)).max() < 1e-11 * np.abs(g).max()
-    assert np.abs(np.cross(Y, g).sum(axis=0)).max() < 1e-11 * np.abs(g).max()
     # on the unit sphere and its double: tr S ~ 2 and 1, so W ~ sum a_f (2 - 1)^2 ~ 4 pi
     Vs, Fs = ddg.icosphere(3)
-    assert E(Vs, 2 * Vs, Fs) == pytest.approx(4 * np.pi, rel=0.02)
-    for bad in ({"derivatives": "hess22"}, {"derivatives": ("value", "grad1")}, {"alpha": -1.0}):
+    assert SO(Vs, 2 * Vs, Fs) == pytest.approx(4 * np.pi, rel=0.02)
+    # a single triangle: no interior edge, S = 0 on both shells, W = 0 with zero derivatives
+    one = SO(X[F[0]], 2 * Y[F[0]], np.array([[0, 1, 2]]), 0.5, 0.5, derivatives=ALL)
+    assert one["value"] == 0.0 and not np.any(one["grad1"]) and not np.any(one["grad2"])
+    assert all(one[k].nnz == 0 or abs(one[k]).max() == 0 for k in ("hess11", "hess22", "hess12"))
+
+
+def test_shape_operator_energy_bad_input():
+    X, Y, F = CONFIGS["random"]
+    for bad in ({"derivatives": "hess"}, {"derivatives": ("value", "grad3")}, {"derivatives": ()},
+                {"alpha": -1.0}, {"beta": np.nan}, {"alpha": "a"}):
         with pytest.raises(ValueError):
-            E(X, Y, F, **bad)
+            SO(X, Y, F, **bad)
     Yc = Y.copy()
     Yc[F[0, 1]] = Yc[F[0, 0]]
-    with pytest.raises(ddg.MeshError, match="zero-area"):
-        E(X, Yc, F)
+    with pytest.raises(ddg.MeshError, match="zero-area faces"):
+        SO(X, Yc, F)
+    with pytest.raises(ddg.MeshError, match="zero-area faces"):
+        SO(Yc, X, F, derivatives=ALL)
+    Ynan = Y.copy()
+    Ynan[3, 1] = np.nan
+    with pytest.raises(ddg.MeshError):
+        SO(X, Ynan, F, derivatives="hess22")
+    with pytest.raises(ddg.MeshError):
+        SO(X, Y[:-1], F)
 
 
 # --------------------------------------------------------------------------------------
