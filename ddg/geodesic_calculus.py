@@ -625,6 +625,8 @@ def chart_path_energy(chart, Y, kind="chord", *, derivatives=False):
 
 def _newton(fun, x0, tol, max_iter, what):
     """Damped Newton with a shift when the Hessian is not positive definite."""
+    from scipy.linalg import LinAlgError, cho_factor, cho_solve
+
     x = x0.copy()
     f, g, H = fun(x)
     for it in range(max_iter):
@@ -634,11 +636,11 @@ def _newton(fun, x0, tol, max_iter, what):
         shift = 0.0
         while True:
             try:
-                L = np.linalg.cholesky(H + shift * np.eye(len(x)))
+                factor = cho_factor(H + shift * np.eye(len(x)), check_finite=False)
                 break
-            except np.linalg.LinAlgError:
+            except LinAlgError:
                 shift = max(2 * shift, 1e-8 * max(1.0, np.abs(H).max()))
-        dx = -np.linalg.solve(L.T, np.linalg.solve(L, g))
+        dx = -cho_solve(factor, g, check_finite=False)
         s = 1.0
         while s > 1e-12:
             fn, gn_, Hn = fun(x + s * dx)
