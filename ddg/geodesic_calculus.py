@@ -1040,6 +1040,29 @@ def annulus_geodesic_length(a, b, r):
                  + r * (ang - np.arccos(r / na) - np.arccos(r / nb)))
 
 
+def _annulus_objective(a, b, z, objective):
+    """E^K or L^K of the chain a, Z, b with Z in polar coordinates z = (rho, phi), and its
+    gradient in z (the objective of :func:`annulus_discrete_path`)."""
+    m = z.size // 2
+    K = m + 1
+    rho, phi = z[:m], z[m:]
+    Z = np.stack([rho * np.cos(phi), rho * np.sin(phi)], axis=1)
+    P = np.vstack([a, Z, b])
+    D = P[1:] - P[:-1]
+    if objective == "energy":
+        f = K * np.sum(D * D)
+        gD = 2 * K * D
+    else:
+        n = np.sqrt(np.sum(D * D, axis=1) + 1e-300)
+        f = np.sum(n)
+        gD = D / n[:, None]
+    gZ = gD[:-1] - gD[1:]
+    c, s = np.cos(phi), np.sin(phi)
+    grho = gZ[:, 0] * c + gZ[:, 1] * s
+    gphi = rho * (-gZ[:, 0] * s + gZ[:, 1] * c)
+    return f, np.concatenate([grho, gphi])
+
+
 def annulus_discrete_path(a, b, K, r, objective="energy", *, Y_init=None, tol=1e-12):
     r"""A minimizer of :math:`E^K` or :math:`L^K` (Def. 5.12) for :math:`w = |y - \tilde y|^2`
     in :math:`M = \mathbb R^2\setminus B_r(0)` with end points ``a``, ``b``.
@@ -1094,25 +1117,12 @@ def annulus_discrete_path(a, b, K, r, objective="energy", *, Y_init=None, tol=1e
     phi0 = np.unwrap(np.arctan2(Y0[:, 1], Y0[:, 0]))[1:-1]
 
     def fun(z):
-        rho, phi = z[:K - 1], z[K - 1:]
-        Z = np.stack([rho * np.cos(phi), rho * np.sin(phi)], axis=1)
-        P = np.vstack([a, Z, b])
-        D = P[1:] - P[:-1]
-        if objective == "energy":
-            f = K * np.sum(D * D)
-            gD = 2 * K * D
-        else:
-            n = np.sqrt(np.sum(D * D, axis=1) + 1e-300)
-            f = np.sum(n)
-            gD = D / n[:, None]
-        gZ = gD[:-1] - gD[1:]
-        c, s = np.cos(phi), np.sin(phi)
-        grho = gZ[:, 0] * c + gZ[:, 1] * s
-        gphi = rho * (-gZ[:, 0] * s + gZ[:, 1] * c)
-        return f, np.concatenate([grho, gphi])
+        return _annulus_objective(a, b, z, objective)
 
     bounds = [(r, None)] * (K - 1) + [(None, None)] * (K - 1)
     res = minimize(fun, np.concatenate([rho0, phi0]), jac=True, method="L-BFGS-B", bounds=bounds,
                    options={"ftol": tol, "gtol": tol, "maxiter": 20000, "maxcor": 30})
+    if res.status == 1:
+        raise ValueError(f"annulus_discrete_path: L-BFGS-B reached its iteration limit ({res.message})")
     rho, phi = res.x[:K - 1], res.x[K - 1:]
     return np.vstack([a, np.stack([rho * np.cos(phi), rho * np.sin(phi)], axis=1), b])

@@ -492,3 +492,15 @@ def test_bad_input(sphere):
         gc.covariant_derivative(np.zeros((2, 2, 2)), np.zeros(3), np.zeros(3), np.zeros(3))
     with pytest.raises(ValueError, match="t_eval"):
         gc.geodesic_ode(sphere, [0.1, 1.0], [0.1, 0.0], [0.5, 0.2])
+
+
+@pytest.mark.parametrize("objective", ["energy", "length"])
+def test_taylor_annulus_objective(objective):
+    rng = np.random.default_rng(6)
+    a, b = np.array([-2.0, 0.1]), np.array([2.0, 0.1])
+    z = np.concatenate([rng.uniform(1.0, 1.5, 5), np.linspace(2.8, 0.3, 5)])
+    dz = rng.normal(size=10)
+    f0, g0 = gc._annulus_objective(a, b, z, objective)
+    h = 1e-3 * 0.5 ** np.arange(5)
+    r1 = [abs(gc._annulus_objective(a, b, z + s * dz, objective)[0] - f0 - s * g0 @ dz) for s in h]
+    assert slope(h, r1) == pytest.approx(2, abs=0.1)
