@@ -557,7 +557,13 @@ def local_distance(chart, y, z, kind="chord", *, derivatives=False):
 
 
 def time_discrete_length(w_steps):
-    r""":math:`L^K = \sum_{k=1}^K\sqrt{w(y_{k-1}, y_k)}` from the ``(K,)`` values of ``w`` (Def. 5.12)."""
+    r""":math:`L^K = \sum_{k=1}^K\sqrt{w(y_{k-1}, y_k)}` from the ``(K,)`` values of ``w`` (Def. 5.12).
+
+    Examples
+    --------
+    >>> time_discrete_length([1.0, 4.0]), time_discrete_energy([1.0, 4.0])
+    (3.0, 10.0)
+    """
     w = _array(w_steps, "w_steps", ndim=(1,))
     if w.size == 0 or np.any(w < 0):
         raise ValueError("w_steps must be a non-empty array of non-negative values")
@@ -840,7 +846,17 @@ def sphere_log(p, q):
     r"""The logarithm of the unit sphere: the tangent vector at ``p`` of length
     :math:`\theta` = :func:`sphere_distance` pointing to ``q``,
     :math:`\log_p(q) = \theta\,(q - (p\cdot q)p)/|q - (p\cdot q)p|`. Undefined at the
-    antipode (``ValueError``)."""
+    antipode (``ValueError``).
+
+    Examples
+    --------
+    >>> p, q = np.array([1.0, 0, 0]), np.array([0, 0, 1.0])
+    >>> V = sphere_log(p, q)
+    >>> bool(np.allclose(V, [0, 0, np.pi / 2]) and np.allclose(sphere_exp(p, V), q))
+    True
+    >>> bool(np.allclose(sphere_transport(p, q, V), [-np.pi / 2, 0, 0]))
+    True
+    """
     p, q = _on_sphere(p, "p"), _on_sphere(q, "q")
     theta = sphere_distance(p, q)
     if np.any(theta > np.pi - 1e-8):
@@ -898,6 +914,14 @@ def discrete_sphere_geodesic(p, q, K, *, tol=1e-14, max_iter=50):
     Returns
     -------
     Y : (K + 1, 3) array
+
+    Examples
+    --------
+    >>> p, q = np.array([1.0, 0, 0]), np.array([0, 1.0, 0])
+    >>> Y = discrete_sphere_geodesic(p, q, 4)
+    >>> L = time_discrete_length(np.sum(np.diff(Y, axis=0) ** 2, axis=1))
+    >>> bool(abs(L - 8 * np.sin(np.pi / 16)) < 1e-12)
+    True
     """
     p, q = _on_sphere(p, "p"), _on_sphere(q, "q")
     if p.shape != (3,) or q.shape != (3,):

@@ -504,3 +504,64 @@ def test_taylor_annulus_objective(objective):
     h = 1e-3 * 0.5 ** np.arange(5)
     r1 = [abs(gc._annulus_objective(a, b, z + s * dz, objective)[0] - f0 - s * g0 @ dz) for s in h]
     assert slope(h, r1) == pytest.approx(2, abs=0.1)
+
+
+def _rotation(seed):
+    Qm, Rm = np.linalg.qr(np.random.default_rng(seed).normal(size=(3, 3)))
+    Qm = Qm * np.sign(np.diag(Rm))
+    if np.linalg.det(Qm) < 0:
+        Qm[:, 0] *= -1
+    return Qm
+
+
+def test_sphere_operators_commute_with_rotations():
+    Qm = _rotation(7)
+    Y = gc.discrete_sphere_geodesic(P, Q, 6)
+    assert np.abs(gc.discrete_sphere_geodesic(Qm @ P, Qm @ Q, 6) - Y @ Qm.T).max() < 1e-13
+    V1 = Y[1] - Y[0]
+    assert np.abs(gc.sphere_discrete_exp(Qm @ P, Qm @ V1, 6) - Y @ Qm.T).max() < 1e-13
+    xi0 = gc.sphere_displacement(P, np.array([0.0, 0.05, -0.03]))
+    xi = gc.sphere_schild_ladder(Y, xi0)
+    assert np.abs(gc.sphere_schild_ladder(Y @ Qm.T, Qm @ xi0) - xi @ Qm.T).max() < 1e-13
+    W = np.array([0.0, 0.3, 0.5])
+    assert np.allclose(gc.sphere_transport(Qm @ P, Qm @ Q, Qm @ W), Qm @ gc.sphere_transport(P, Q, W))
+
+
+def test_schild_ladder_is_linear_to_leading_order():
+    """K·P(ξ/K) is nearly linear in ξ: P(2ξ) ≈ 2P(ξ) and the transport keeps |ξ|."""
+    Y = gc.discrete_sphere_geodesic(P, Q, 32)
+    W = np.array([0.0, 0.3, 0.5])
+    one = 32 * gc.sphere_schild_ladder(Y, gc.sphere_displacement(P, W / 32))[-1]
+    two = 32 * gc.sphere_schild_ladder(Y, gc.sphere_displacement(P, 2 * W / 32))[-1]
+    assert np.linalg.norm(two - 2 * one) < 0.05 * np.linalg.norm(one)
+    tang = one - (one @ Q) * Q
+    assert abs(np.linalg.norm(tang) - np.linalg.norm(W)) < 1e-2
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_torus_exp_and_transport_against_the_odes(kind, torus):
+    y0, V = np.array([0.1, 0.5]), np.array([0.8, 1.0])
+    Yx, Vx = gc.geodesic_ode(torus, y0, V, np.linspace(0, 1, 65))
+    W0 = np.array([0.3, -0.2])
+    grid = np.linspace(0, 1, 65)
+
+    def path(s):
+        return (np.array([np.interp(s, grid, Yx[:, i]) for i in range(2)]),
+                np.array([np.interp(s, grid, Vx[:, i]) for i in range(2)]))
+
+    Wx = gc.parallel_transport_ode(torus, path, W0, (0.0, 1.0), rtol=1e-10, atol=1e-12)[-1]
+    Ks = np.array([8, 16, 32])
+    eE, eT = [], []
+    for K in Ks:
+        eE.append(np.linalg.norm(gc.chart_discrete_exp(torus, y0, V / K, K, kind)[-1] - Yx[-1]))
+        eT.append(np.linalg.norm(K * gc.chart_schild_ladder(torus, Yx[:: 64 // K], W0 / K, kind)[-1] - Wx))
+    assert slope(Ks, eE) == pytest.approx(-1, abs=0.15)
+    assert slope(Ks, eT) == pytest.approx(-1, abs=0.2)
+    # the transport preserves the length of the vector
+    g0, g1 = torus.metric(y0), torus.metric(Yx[-1])
+    assert abs(W0 @ g0 @ W0 - Wx @ g1 @ Wx) < 1e-6
+
+
+def test_chart_is_built_once():
+    assert gc.geodesic_chart("torus", R=1.0, r=0.4) is gc.geodesic_chart("torus", R=1.0, r=0.4)
+    assert gc.geodesic_chart("sphere") is not gc.geodesic_chart("torus")
