@@ -629,9 +629,22 @@ def chart_path_energy(chart, Y, kind="chord", *, derivatives=False):
     return float(K * np.sum(w)), G, HH
 
 
-def _newton(fun, x0, tol, max_iter, what):
-    """Damped Newton with a shift when the Hessian is not positive definite."""
-    from scipy.linalg import LinAlgError, cho_factor, cho_solve
+def _newton(fun, x0, tol, max_iter, what, bandwidth=3):
+    """Damped Newton with a shift when the Hessian is not positive definite.
+
+    The Hessian is factored as a symmetric band matrix of half-bandwidth ``bandwidth``
+    (block tridiagonal with 2 × 2 blocks: 3), in O(n). Stops when ``|grad| <= tol`` or when
+    a full Newton step (unshifted Hessian) no longer changes ``x`` beyond its rounding (the
+    gradient of a long path cannot drop below the rounding of its ``K`` terms)."""
+    from scipy.linalg import LinAlgError, cho_solve_banded, cholesky_banded
+
+    def banded(H, shift):
+        u = min(bandwidth, len(H) - 1)
+        ab = np.zeros((u + 1, len(H)))
+        for k in range(u + 1):
+            ab[u - k, k:] = np.diagonal(H, k)
+        ab[u] += shift
+        return ab
 
     x = x0.copy()
     f, g, H = fun(x)
@@ -642,11 +655,13 @@ def _newton(fun, x0, tol, max_iter, what):
         shift = 0.0
         while True:
             try:
-                factor = cho_factor(H + shift * np.eye(len(x)), check_finite=False)
+                c = cholesky_banded(banded(H, shift), check_finite=False)
                 break
             except LinAlgError:
                 shift = max(2 * shift, 1e-8 * max(1.0, np.abs(H).max()))
-        dx = -cho_solve(factor, g, check_finite=False)
+        dx = -cho_solve_banded((c, False), g, check_finite=False)
+        if shift == 0.0 and np.abs(dx).max() <= 8 * np.finfo(float).eps * max(1.0, np.abs(x).max()):
+            return x, it                 # the Newton step is below the rounding of x
         s = 1.0
         while s > 1e-12:
             fn, gn_, Hn = fun(x + s * dx)
@@ -902,8 +917,9 @@ def discrete_sphere_geodesic(p, q, K, *, tol=1e-14, max_iter=50):
 
     Minimizes :math:`E^K = K\sum_k|y_k - y_{k-1}|^2` over :math:`y_1, \dots, y_{K-1}` with
     :math:`|y_k|^2 = 1` by Newton's method on the Lagrangian
-    :math:`E^K + \sum_k\lambda_k(|y_k|^2 - 1)` (the KKT system, exact Hessian; started from
-    the normalized chord). The answer is known: the points are equally spaced on the great
+    :math:`E^K + \sum_k\lambda_k(|y_k|^2 - 1)` (the KKT system with the exact Hessian, a band
+    matrix of half-bandwidth 4 when the unknowns are ordered point by point; started from the
+    normalized chord). The answer is known: the points are equally spaced on the great
     circle, and :math:`L^K = 2K\sin(\theta/2K)`, :math:`E^K = 4K^2\sin^2(\theta/2K)`.
 
     Parameters
@@ -934,25 +950,30 @@ def discrete_sphere_geodesic(p, q, K, *, tol=1e-14, max_iter=50):
     Y /= np.linalg.norm(Y, axis=1, keepdims=True)
     if K == 1:
         return Y
+    from scipy.linalg import solve_banded
+
     m = K - 1
     lam = np.full(m, -K * 2 * (1 - np.cos(np.arccos(np.clip(p @ q, -1, 1)) / K)))
-    # tridiagonal Laplacian of the chain, 2K (2 I - shift - shift^T) on the free points
-    A = 2 * K * (2 * np.eye(m) - np.eye(m, k=1) - np.eye(m, k=-1))
+    # unknowns interleaved per point, (y_k, lambda_k): the KKT matrix has half-bandwidth 4
+    n = 4 * m
     for it in range(max_iter):
         Z = Y[1:-1]
         grad = 2 * K * (2 * Z - Y[:-2] - Y[2:]) + 2 * lam[:, None] * Z
         cons = np.sum(Z * Z, axis=1) - 1
-        res = np.concatenate([grad.ravel(), cons])
+        res = np.concatenate([grad, cons[:, None]], axis=1).ravel()
         if np.abs(res).max() <= tol * max(1.0, K):
             return Y
-        H = np.kron(A, np.eye(3)) + np.kron(np.diag(2 * lam), np.eye(3))
-        Jc = np.zeros((m, 3 * m))
-        for k in range(m):
-            Jc[k, 3 * k:3 * k + 3] = 2 * Z[k]
-        KKT = np.block([[H, Jc.T], [Jc, np.zeros((m, m))]])
-        d = np.linalg.solve(KKT, -res)
-        Y[1:-1] += d[:3 * m].reshape(m, 3)
-        lam = lam + d[3 * m:]
+        ab = np.zeros((9, n))                        # ab[4 + i - j, j] = KKT[i, j]
+        idx = 4 * np.arange(m)
+        for c in range(3):
+            ab[4, idx + c] = 4 * K + 2 * lam          # ∂²/∂y_k²: 2K·2 + 2λ_k
+            ab[4 + 3 - c, idx + c] = 2 * Z[:, c]      # row λ_k, column y_k^c
+            ab[4 + c - 3, idx + 3] = 2 * Z[:, c]      # row y_k^c, column λ_k
+            ab[4 + 4, idx[:-1] + c] = -2 * K          # row y_{k+1}^c, column y_k^c
+            ab[4 - 4, idx[1:] + c] = -2 * K           # row y_k^c, column y_{k+1}^c
+        d = solve_banded((4, 4), ab, -res, check_finite=False).reshape(m, 4)
+        Y[1:-1] += d[:, :3]
+        lam = lam + d[:, 3]
     raise ValueError(f"discrete_sphere_geodesic: Newton did not converge (residual {np.abs(res).max():.3g})")
 
 
