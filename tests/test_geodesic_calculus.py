@@ -565,3 +565,36 @@ def test_torus_exp_and_transport_against_the_odes(kind, torus):
 def test_chart_is_built_once():
     assert gc.geodesic_chart("torus", R=1.0, r=0.4) is gc.geodesic_chart("torus", R=1.0, r=0.4)
     assert gc.geodesic_chart("sphere") is not gc.geodesic_chart("torus")
+
+
+def test_transport_round_a_latitude_circle_rotates_by_the_cap_area(sphere):
+    """A non-geodesic loop: the ODE transport round v = v0 (increasing u) turns a vector by
+    the area of the region on its left, the north cap 4π − 2π(1 − cos v0) (Gauss–Bonnet,
+    K = 1), modulo 2π."""
+    for v0 in (0.6, 1.0, 2.2):
+        def path(s, v0=v0):
+            return np.array([2 * np.pi * s, v0]), np.array([2 * np.pi, 0.0])
+        W1 = gc.parallel_transport_ode(sphere, path, np.array([0.0, 1.0]), (0.0, 1.0))[-1]
+        turn = np.arctan2(-W1[0] * np.sin(v0), W1[1])          # in the frame (x_u/|x_u|, x_v)
+        left = 4 * np.pi - 2 * np.pi * (1 - np.cos(v0))
+        assert abs(np.angle(np.exp(1j * (turn - left)))) < 1e-9
+
+
+def test_path_energy_hessian_is_block_tridiagonal(torus):
+    K = 7
+    Y = np.array([0.1, 0.5]) + np.linspace(0, 1, K + 1)[:, None] * np.array([1.2, 1.5])
+    for kind in KINDS:
+        _, _, H = gc.chart_path_energy(torus, Y, kind, derivatives=True)
+        assert H.shape == (2 * (K - 1), 2 * (K - 1))
+        assert np.array_equal(np.triu(H, 4), np.zeros_like(H)) and np.allclose(H, H.T)
+
+
+def test_long_discrete_geodesic_satisfies_the_euler_lagrange_equations(torus):
+    y0, V = np.array([0.1, 0.5]), np.array([1.2, 1.5])
+    yK = gc.geodesic_ode(torus, y0, V)[0][-1]
+    Y = gc.chart_discrete_geodesic(torus, y0, yK, 200, "midpoint")
+    _, G, _ = gc.chart_path_energy(torus, Y, "midpoint", derivatives=True)
+    assert np.abs(G).max() < 1e-11
+    Ys = gc.discrete_sphere_geodesic(P, Q, 500)
+    w = np.sum(np.diff(Ys, axis=0) ** 2, axis=1)
+    assert abs(gc.time_discrete_length(w) - 1000 * np.sin(gc.sphere_distance(P, Q) / 1000)) < 1e-10
