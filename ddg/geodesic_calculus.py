@@ -48,6 +48,15 @@ function                             what it computes
 :func:`chart_discrete_log`,          Def. 5.19, 5.20, 5.21 in a chart
 :func:`chart_discrete_exp`,
 :func:`chart_schild_ladder`
+:func:`sphere_exp`,                  closed forms on the unit sphere
+:func:`sphere_log`,
+:func:`sphere_transport`,
+:func:`sphere_distance`
+:func:`sphere_displacement`          the chord with a given tangential part
+:func:`discrete_sphere_geodesic`     minimizer of :math:`E^K` on :math:`S^2` (Newton, KKT)
+:func:`sphere_discrete_log`,         Def. 5.19, 5.20, 5.21 on :math:`S^2` with the chord
+:func:`sphere_discrete_exp`,
+:func:`sphere_schild_ladder`
 :func:`annulus_discrete_path`        minimizers of :math:`E^K` or :math:`L^K` in
                                      :math:`\mathbb R^2\setminus B_r(0)`
 :func:`annulus_geodesic_length`      the distance in :math:`\mathbb R^2\setminus B_r(0)`

@@ -116,13 +116,6 @@ def test_parallel_transport_ode_is_the_rotation(sphere):
 def test_length_and_energy_cauchy_schwarz(sphere):
     y0, V = np.array([0.2, 1.3]), np.array([0.9, -0.4])
     E_exact = V @ sphere.metric(y0) @ V
-    t_all = np.linspace(0, 1, 401)
-    Y, Yd = gc.geodesic_ode(sphere, y0, V, t_all)
-
-    def const_speed(t):
-        return (np.stack([np.interp(t, t_all, Y[:, i]) for i in range(2)], 1),
-                np.stack([np.interp(t, t_all, Yd[:, i]) for i in range(2)], 1))
-
     # the great circle at constant speed in closed form, and reparametrized by s = t²
     P0, W = sphere.point(y0), sphere.jacobian(y0) @ V
     theta = np.linalg.norm(W)
