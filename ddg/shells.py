@@ -1315,93 +1315,99 @@ def _nb_hinge_weight(P, i, j, k, l, order, dw, d2w, dS, HS, slots, e1, e2, Hp, K
     return w
 
 
-@_jit
-def _nb_bending(X, Y, flaps, scale, grad1, grad2, data11, data22, data12, slots, want):
-    """Hinge value (unscaled); adds ``scale *`` the requested derivatives as
-    :func:`_nb_membrane` does. Returns ``(value, bad)``: ``bad`` is ``-2 - h`` for a flap
-    ``h`` next to a zero-area reference face, ``h`` for one next to a zero-area deformed
-    face, -1 when all are fine."""
-    g1w, g2w, h11w, h22w, h12w = want[1], want[2], want[3], want[4], want[5]
-    need1 = g1w or h11w or h12w
-    need2 = g2w or h22w or h12w
-    o1 = 2 if h11w else (1 if need1 else 0)
-    o2 = 2 if h22w else (1 if need2 else 0)
-    v3 = np.empty((7, 3))
-    v12 = np.empty((3, 12))
-    m312 = np.empty((4, 3, 12))
-    P3 = np.empty((3, 3))
-    gv1 = np.zeros(12)
-    gv2 = np.zeros(12)
-    H1 = np.zeros((12, 12))
-    H2 = np.zeros((12, 12))
-    dw = np.zeros(12)
-    d2w = np.zeros((12, 12))
-    dS = np.zeros(12)
-    HS = np.zeros((12, 12))
-    M = np.empty((12, 12))
-    fslots = np.array([[0, 1, 2], [0, 1, 3]])
-    e1 = np.empty(3)
-    e2 = np.empty(3)
-    Hp = np.empty((3, 3))
-    K = np.empty((3, 6))
-    HE = np.empty((6, 6))
-    Hx = np.empty((9, 9))
-    vtx = np.empty(4, dtype=np.int64)
-    val = 0.0
-    ne = flaps.shape[0]
-    ref = np.empty((ne if o1 == 0 else 0, 2))
-    for h in range(ref.shape[0]):   # a pass of its own when only angle and weight are needed
-        th, w, ok = _nb_dihedral(X, flaps[h, 0], flaps[h, 1], flaps[h, 2], flaps[h, 3], 0, gv1, H1,
-                                 v3, v12, m312, P3)
-        if not ok:
-            return val, -2 - h
-        ref[h, 0], ref[h, 1] = th, w
-    for h in range(ne):
-        i, j, k, l = flaps[h, 0], flaps[h, 1], flaps[h, 2], flaps[h, 3]
-        if o1 == 0:
-            th, w = ref[h, 0], ref[h, 1]
-        else:
+def _nb_bending_kernel(o1, o2):
+    """The hinge kernel with the derivative orders ``o1``, ``o2`` (0, 1, 2) of the reference and
+    deformed angles fixed at compile time, one compiled kernel per pair (cached): with the
+    order a run-time value, the loop of the value path ran four times slower (the Hessian code
+    it skips stayed in the loop body).
+
+    ``kernel(X, Y, flaps, scale, grad1, grad2, data11, data22, data12, slots, want)`` returns
+    the hinge value (unscaled) and adds ``scale *`` the requested derivatives as
+    :func:`_nb_membrane` does; ``o1`` must be 2 if hess11 is wanted, at least 1 for grad1 or
+    hess12, and ``o2`` likewise for hess22, grad2, hess12. It returns ``(value, bad)``: ``bad``
+    is ``-2 - h`` for a flap ``h`` next to a zero-area reference face, ``h`` for one next to a
+    zero-area deformed face, -1 when all are fine."""
+    key = (o1, o2)
+    if key not in _NB_BENDING:
+        _NB_BENDING[key] = _make_nb_bending(o1, o2)
+    return _NB_BENDING[key]
+
+
+_NB_BENDING = {}
+
+
+def _make_nb_bending(o1, o2):
+    @_jit
+    def kernel(X, Y, flaps, scale, grad1, grad2, data11, data22, data12, slots, want):
+        g1w, g2w, h11w, h22w, h12w = want[1], want[2], want[3], want[4], want[5]
+        need1 = g1w or h11w or h12w
+        need2 = g2w or h22w or h12w
+        v3 = np.empty((7, 3))
+        v12 = np.empty((3, 12))
+        m312 = np.empty((4, 3, 12))
+        P3 = np.empty((3, 3))
+        gv1 = np.zeros(12)
+        gv2 = np.zeros(12)
+        H1 = np.zeros((12, 12))
+        H2 = np.zeros((12, 12))
+        dw = np.zeros(12)
+        d2w = np.zeros((12, 12))
+        dS = np.zeros(12)
+        HS = np.zeros((12, 12))
+        M = np.empty((12, 12))
+        fslots = np.array([[0, 1, 2], [0, 1, 3]])
+        e1 = np.empty(3)
+        e2 = np.empty(3)
+        Hp = np.empty((3, 3))
+        K = np.empty((3, 6))
+        HE = np.empty((6, 6))
+        Hx = np.empty((9, 9))
+        vtx = np.empty(4, dtype=np.int64)
+        val = 0.0
+        for h in range(flaps.shape[0]):
+            i, j, k, l = flaps[h, 0], flaps[h, 1], flaps[h, 2], flaps[h, 3]
             th, w, ok = _nb_dihedral(X, i, j, k, l, o1, gv1, H1, v3, v12, m312, P3)
             if not ok:
                 return val, -2 - h
-        tht, _, ok = _nb_dihedral(Y, i, j, k, l, o2, gv2, H2, v3, v12, m312, P3)
-        if not ok:
-            return val, h
-        if o1 > 0:
-            _nb_hinge_weight(X, i, j, k, l, o1, dw, d2w, dS, HS, fslots, e1, e2, Hp, K, HE, Hx)
-        delta = th - tht
-        val += w * delta * delta
-        if not (need1 or need2):
-            continue
-        vtx[0], vtx[1], vtx[2], vtx[3] = i, j, k, l
-        if g1w:
-            for s in range(4):
-                for d in range(3):
-                    r = 3 * s + d
-                    grad1[vtx[s], d] += scale * (delta * delta * dw[r] + 2 * w * delta * gv1[r])
-        if g2w:
-            fac = -2.0 * scale * w * delta
-            for s in range(4):
-                for d in range(3):
-                    grad2[vtx[s], d] += fac * gv2[3 * s + d]
-        if h11w:
-            for r in range(12):
-                for c in range(12):
-                    M[r, c] = (delta * delta * d2w[r, c] + 2 * delta * (dw[r] * gv1[c] + gv1[r] * dw[c])
-                               + 2 * w * gv1[r] * gv1[c] + 2 * w * delta * H1[r, c])
-            _nb_scatter(data11, slots[h], M, scale, 12)
-        if h22w:
-            for r in range(12):
-                for c in range(12):
-                    M[r, c] = 2 * w * (gv2[r] * gv2[c] - delta * H2[r, c])
-            _nb_scatter(data22, slots[h], M, scale, 12)
-        if h12w:
-            for r in range(12):
-                for c in range(12):
-                    M[r, c] = -2 * (delta * dw[r] + w * gv1[r]) * gv2[c]
-            _nb_scatter(data12, slots[h], M, scale, 12)
-    return val, -1
+            tht, _, ok = _nb_dihedral(Y, i, j, k, l, o2, gv2, H2, v3, v12, m312, P3)
+            if not ok:
+                return val, h
+            if o1 > 0:
+                _nb_hinge_weight(X, i, j, k, l, o1, dw, d2w, dS, HS, fslots, e1, e2, Hp, K, HE, Hx)
+            delta = th - tht
+            val += w * delta * delta
+            if not (need1 or need2):
+                continue
+            vtx[0], vtx[1], vtx[2], vtx[3] = i, j, k, l
+            if g1w:
+                for s in range(4):
+                    for d in range(3):
+                        r = 3 * s + d
+                        grad1[vtx[s], d] += scale * (delta * delta * dw[r] + 2 * w * delta * gv1[r])
+            if g2w:
+                fac = -2.0 * scale * w * delta
+                for s in range(4):
+                    for d in range(3):
+                        grad2[vtx[s], d] += fac * gv2[3 * s + d]
+            if h11w:
+                for r in range(12):
+                    for c in range(12):
+                        M[r, c] = (delta * delta * d2w[r, c] + 2 * delta * (dw[r] * gv1[c] + gv1[r] * dw[c])
+                                   + 2 * w * gv1[r] * gv1[c] + 2 * w * delta * H1[r, c])
+                _nb_scatter(data11, slots[h], M, scale, 12)
+            if h22w:
+                for r in range(12):
+                    for c in range(12):
+                        M[r, c] = 2 * w * (gv2[r] * gv2[c] - delta * H2[r, c])
+                _nb_scatter(data22, slots[h], M, scale, 12)
+            if h12w:
+                for r in range(12):
+                    for c in range(12):
+                        M[r, c] = -2 * (delta * dw[r] + w * gv1[r]) * gv2[c]
+                _nb_scatter(data12, slots[h], M, scale, 12)
+        return val, -1
 
+    return kernel
 
 def _fast(X, Y, topo, names, moduli, gamma):
     """The compiled path for ``names``; ``None`` where a zero-area face needs the NumPy
@@ -1425,8 +1431,10 @@ def _fast(X, Y, topo, names, moduli, gamma):
     if gamma is not None:
         flaps = topo.edge_flaps[topo.interior_edges]
         hs = pat.hinge_slots if pat is not None else np.zeros((0, 12, 12), np.int32)
-        v, bad = _nb_bending(X, Y, flaps, gamma, grads["grad1"], grads["grad2"], datas["hess11"],
-                             datas["hess22"], datas["hess12"], hs, want)
+        o1 = 2 if want[3] else int(bool(want[1] or want[5]))
+        o2 = 2 if want[4] else int(bool(want[2] or want[5]))
+        v, bad = _nb_bending_kernel(o1, o2)(X, Y, flaps, gamma, grads["grad1"], grads["grad2"],
+                                            datas["hess11"], datas["hess22"], datas["hess12"], hs, want)
         if bad != -1:
             return None
         value += gamma * v

@@ -214,7 +214,7 @@ def test_compiled_path_reports_zero_area_faces():
     def run(Xc, Yc):
         bufs = [np.zeros((n, 3)), np.zeros((n, 3))] + [np.zeros(pat.nnz) for _ in range(3)]
         mem = shells._nb_membrane(Xc, Yc, topo.F, 0.5, 0.25, 0.75, 1.25, 1.0, *bufs, pat.face_slots, want)[1]
-        bend = shells._nb_bending(Xc, Yc, fl, 1.0, *bufs, pat.hinge_slots, want)[1]
+        bend = shells._nb_bending_kernel(2, 2)(Xc, Yc, fl, 1.0, *bufs, pat.hinge_slots, want)[1]
         return mem, bend
 
     assert run(X, Y) == (-1, -1)
@@ -670,7 +670,9 @@ def test_static_cantilever_under_gravity_is_linear_for_small_loads():
         res = shells.solve_static_shell(V, F, fixed=clamp, gravity=[0.0, 0.0, -g], tol=1e-10)
         assert res.converged
         E = [rec.energy for rec in res.history[0].history]
-        assert len(E) >= 2 and np.all(np.diff(E) <= 0)
+        # non-increasing up to the rounding error of the energy (~1e-16 per face): the full
+        # Newton steps that finish a stalled line search do not test the decrease
+        assert len(E) >= 2 and np.all(np.diff(E) <= 1e-14)
         assert np.array_equal(res.V[clamp], V[clamp])
         deflection.append(-res.V[tip, 2].mean())
         results.append(res)
