@@ -17,7 +17,7 @@ two pieces they share:
 
 Backends
 --------
-Two factorizations can be used; ``backend="auto"`` takes the first available one of
+Three factorizations can be used; ``backend="auto"`` takes the first available one of
 :data:`BACKENDS` (measured in ``benchmarks/results/cholesky.md``):
 
 ``"cholmod"``
@@ -27,6 +27,16 @@ Two factorizations can be used; ``backend="auto"`` takes the first available one
     NaN) and raises ``CholmodNotPositiveDefiniteError``; that is reported as
     ``positive_definite = False``. The symbolic analysis (``analyze``) is kept and reused
     while the pattern is the same; the shift is CHOLMOD's own ``beta``.
+``"cvxopt"``
+    The same CHOLMOD (supernodal :math:`LL^T`, SuiteSparse) as bundled in the wheels of
+    CVXOPT (``cvxopt.cholmod``), a dependency of ``ddg``: no system package is needed.
+    Definiteness: ``cholmod.numeric`` raises ``ArithmeticError`` at the first pivot that
+    is not positive; that is reported as ``positive_definite = False``, and the symbolic
+    factor stays usable for the next (shifted) matrix. The symbolic analysis
+    (``cholmod.symbolic``, the fill-reducing ordering) is kept while the pattern is the
+    same; the shift is added to the stored diagonal. Measured on the block-tridiagonal
+    Hessians of the geodesic solver (18k and 42k unknowns): 5.6× faster than SuperLU
+    (``benchmarks/results/cholesky.md``).
 ``"scipy"``
     The fallback that needs nothing beyond SciPy: SuperLU (``scipy.sparse.linalg.splu``)
     in symmetric mode without pivoting (``diag_pivot_thresh=0``, ordering
@@ -94,12 +104,13 @@ __all__ = [
 ]
 
 #: Backends in the order ``backend="auto"`` tries them (measured: see the module docstring).
-BACKENDS = ("cholmod", "scipy")
+BACKENDS = ("cholmod", "cvxopt", "scipy")
 
 _SHIFT_GROWTH = 10.0      # tau grows geometrically by this factor until H + tau I factorizes
 _SHIFT_RESTART = 0.25     # the next iteration restarts from this fraction of the last tau
 _SHIFT_FLOOR = 1e-3       # the first nonzero tau: this times the mean |diagonal| of H
 _MAX_SHIFTS = 60
+_REUSE_RATE = 0.1        # a reused factorization must cut the gradient norm by this factor
 _ARMIJO_C1 = 1e-4
 _BACKTRACK = 0.5
 _MAX_BACKTRACKS = 60
@@ -115,15 +126,17 @@ def _importable(name: str) -> bool:
 def available_backends() -> tuple[str, ...]:
     """The backends of :data:`BACKENDS` that can be used here, in the order of preference.
 
-    ``"scipy"`` is always available; ``"cholmod"`` needs ``sksparse.cholmod``.
+    ``"scipy"`` is always available; ``"cholmod"`` needs ``sksparse.cholmod``,
+    ``"cvxopt"`` needs ``cvxopt.cholmod`` (a dependency of ``ddg``).
     """
     out = []
     for name in BACKENDS:
-        if name == "cholmod" and not _importable("sksparse"):
-            continue
-        if name == "cholmod":
+        module = {"cholmod": "sksparse", "cvxopt": "cvxopt"}.get(name)
+        if module is not None:
+            if not _importable(module):
+                continue
             try:
-                import sksparse.cholmod  # noqa: F401
+                importlib.import_module(f"{module}.cholmod")
             except ImportError:
                 continue
         out.append(name)
@@ -183,7 +196,7 @@ class SparseCholesky:
         Symmetric matrix to factorize at once (see :meth:`factorize`).
     shift : float, optional
         :math:`\tau \ge 0` added to the diagonal (default 0).
-    backend : {"auto", "cholmod", "scipy"}
+    backend : {"auto", "cholmod", "cvxopt", "scipy"}
         The factorization (module docstring); ``"auto"`` takes the first of
         :func:`available_backends`.
 
@@ -225,6 +238,7 @@ class SparseCholesky:
         self._pattern = None
         self._analysis = None   # cholmod: the symbolic Factor; scipy: the ordering
         self._solver = None
+        self._sym = None        # the pattern of the last CSR input and its transposition
         if A is not None:
             self.factorize(A, shift=shift)
 
@@ -245,7 +259,7 @@ class SparseCholesky:
         shift = float(shift)
         if not math.isfinite(shift) or shift < 0:
             raise ValueError(f"shift must be a finite number >= 0, got {shift}")
-        S = _as_symmetric_csc(A)
+        S = self._symmetric(A)
         same = (self._pattern is not None and self._pattern[0].shape == S.indptr.shape
                 and self._pattern[1].shape == S.indices.shape
                 and np.array_equal(self._pattern[0], S.indptr)
@@ -258,6 +272,36 @@ class SparseCholesky:
         self.positive_definite = False
         getattr(self, f"_factorize_{self.backend}")(S, shift)
         return self.positive_definite
+
+    def _symmetric(self, A):
+        """:func:`_as_symmetric_csc`, with a fast path for a CSR matrix on the pattern of the
+        previous call (symmetric, diagonal stored): ``(A + A^T)/2`` by a cached permutation."""
+        c = self._sym
+        if (c is not None and sp.issparse(A) and A.format == "csr" and A.shape == c[3]
+                and A.has_sorted_indices and np.array_equal(A.indptr, c[0])
+                and np.array_equal(A.indices, c[1])):
+            d = np.asarray(A.data, dtype=np.float64)
+            if not np.all(np.isfinite(d)):
+                raise ValueError("A has non-finite entries")
+            dt = d[c[2]]
+            scale = float(np.max(np.abs(d))) if d.size else 0.0
+            asym = float(np.max(np.abs(d - dt))) if d.size else 0.0
+            if asym > 1e-10 * max(scale, np.finfo(float).tiny):
+                raise ValueError(f"A must be symmetric (|A - A^T| = {asym:.3e}, max |A| = "
+                                 f"{scale:.3e})")
+            # the CSR arrays of a matrix with a symmetric pattern are its CSC arrays
+            return sp.csc_matrix((0.5 * (d + dt), c[1], c[0]), shape=A.shape)
+        S = _as_symmetric_csc(A)
+        self._sym = None
+        if (sp.issparse(A) and A.format == "csr" and A.has_sorted_indices and S.nnz == A.nnz
+                and np.array_equal(S.indptr, A.indptr) and np.array_equal(S.indices, A.indices)):
+            n, nnz = A.shape[0], A.nnz
+            rows = np.repeat(np.arange(n), np.diff(A.indptr))
+            T = sp.csr_matrix((np.arange(nnz, dtype=np.float64) + 1, (A.indices, rows)),
+                              shape=A.shape)
+            T.sort_indices()
+            self._sym = (A.indptr.copy(), A.indices.copy(), T.data.astype(np.int64) - 1, A.shape)
+        return S
 
     # -- backends ---------------------------------------------------------------------
     def _factorize_cholmod(self, S, shift):
@@ -301,6 +345,32 @@ class SparseCholesky:
         self.positive_definite = True
         self.nnz_factor = int(lu.L.nnz + lu.U.nnz)
 
+    def _factorize_cvxopt(self, S, shift):
+        from cvxopt import cholmod, matrix, spmatrix
+
+        n = S.shape[0]
+        if self._analysis is None:
+            rows = S.indices.astype(np.int64)
+            cols = np.repeat(np.arange(n, dtype=np.int64), np.diff(S.indptr))
+            low = rows >= cols                              # CHOLMOD reads the lower triangle
+            r, c = rows[low], cols[low]
+            diag = np.flatnonzero(r == c)
+            M = spmatrix(matrix(S.data[low]), matrix(r), matrix(c), (n, n))
+            self._analysis = (low, diag, M, cholmod.symbolic(M))
+            self.analyses += 1
+        low, diag, M, factor = self._analysis
+        data = S.data[low]          # column-major, sorted: the order of M's values
+        if shift:
+            data = data.copy()
+            data[diag] += shift
+        M.V = matrix(data)
+        try:
+            cholmod.numeric(M, factor)
+        except ArithmeticError:        # CHOLMOD: a pivot that is not positive
+            return
+        self._solver = factor
+        self.positive_definite = True
+
     # -- solving ----------------------------------------------------------------------
     def solve(self, b) -> np.ndarray:
         r"""Solve :math:`(A + \tau I)\,x = b` with the last factorization.
@@ -334,6 +404,12 @@ class SparseCholesky:
             return np.zeros_like(b)
         if self.backend == "cholmod":
             return np.asarray(self._solver(b)).reshape(b.shape)
+        if self.backend == "cvxopt":
+            from cvxopt import cholmod, matrix
+
+            B = matrix(np.asfortranarray(b.reshape(self.n, -1)))
+            cholmod.solve(self._solver, B)
+            return np.array(B).reshape(b.shape)
         lu, q = self._solver
         if q is None:
             return lu.solve(b)
@@ -472,7 +548,7 @@ def _call(fun, x, need, n):
 def minimize_newton(fun, x0, *, free=None, tol: float = 1e-8, atol: float = 1e-12,
                     max_iter: int = 100, line_search: str = "armijo", shift: str = "auto",
                     backend: str = "auto", callback=None, verbose: bool = False,
-                    ) -> NewtonResult:
+                    shift_floor: float = _SHIFT_FLOOR, reuse: int = 0) -> NewtonResult:
     r"""Minimize a smooth energy with Newton's method, a modified Cholesky and a line search.
 
     Parameters
@@ -499,17 +575,30 @@ def minimize_newton(fun, x0, *, free=None, tol: float = 1e-8, atol: float = 1e-1
     shift : {"auto", "none"}
         ``"auto"``: factorize :math:`H + \tau I` with :math:`\tau = 0` first and, while it
         is not positive definite, :math:`\tau` from a floor (``1e-3`` times the mean
-        :math:`|H_{ii}|`) or a quarter of the last iteration's shift, times 10 each try —
-        the Newton step of a convex model, always downhill. ``"none"``: plain Newton,
+        :math:`|H_{ii}|`, see ``shift_floor``) or a quarter of the last iteration's shift,
+        times 10 each try — the Newton step of a convex model, always downhill. After a
+        shifted step, the next starts at a quarter of that shift (not at 0) until the
+        quarter is below the floor. ``"none"``: plain Newton,
         :math:`H p = -g` solved by a sparse LU whatever the inertia (it heads for the
         nearest stationary point, saddles and maxima included).
-    backend : {"auto", "cholmod", "scipy"}
+    backend : {"auto", "cholmod", "cvxopt", "scipy"}
         Factorization of ``shift="auto"`` (see :class:`SparseCholesky`).
     callback : callable, optional
         ``callback(record)`` with the :class:`NewtonRecord` of the start and of every step;
         returning True stops the iteration.
     verbose : bool
         Print a header and every record (one line per iteration), flushed at once.
+    shift_floor : float
+        The first nonzero shift, relative to the mean :math:`|H_{ii}|` (default ``1e-3``).
+        Energies whose soft modes are far softer than the mean diagonal (the bending modes
+        of a shell path) want a smaller floor: a shift of the floor's size would damp them.
+    reuse : int
+        Up to this many consecutive steps may reuse the last factorization (simplified
+        Newton; no Hessian is evaluated for them): after a full, unshifted step that cut the
+        gradient norm by at least the factor 10, the next step solves with the same factor;
+        a reused step that does not cut it by 10 again, or needs backtracking, hands back to
+        a fresh factorization. Each reused step is still downhill (the factor is positive
+        definite). Default 0: every step factorizes.
 
     Returns
     -------
@@ -543,6 +632,8 @@ def minimize_newton(fun, x0, *, free=None, tol: float = 1e-8, atol: float = 1e-1
             raise ValueError(f"{name} must be a finite number >= 0, got {v!r}")
     if tol == 0 and atol == 0:
         raise ValueError("tol and atol cannot both be 0")
+    if isinstance(reuse, bool) or not isinstance(reuse, (int, np.integer)) or reuse < 0:
+        raise ValueError(f"reuse must be an integer >= 0, got {reuse!r}")
     if isinstance(max_iter, bool) or not isinstance(max_iter, (int, np.integer)) or max_iter < 0:
         raise ValueError(f"max_iter must be an integer >= 0, got {max_iter!r}")
     if line_search not in ("armijo", "none"):
@@ -551,6 +642,9 @@ def minimize_newton(fun, x0, *, free=None, tol: float = 1e-8, atol: float = 1e-1
         raise ValueError(f"shift must be 'auto' or 'none', got {shift!r}")
     if callback is not None and not callable(callback):
         raise ValueError("callback must be callable")
+    if not (isinstance(shift_floor, (int, float, np.floating)) and math.isfinite(shift_floor)
+            and shift_floor > 0):
+        raise ValueError(f"shift_floor must be a finite number > 0, got {shift_floor!r}")
     chol = SparseCholesky(backend=backend) if shift == "auto" else None
 
     f, g, H = _call(fun, x, 2, n)
@@ -576,16 +670,22 @@ def minimize_newton(fun, x0, *, free=None, tol: float = 1e-8, atol: float = 1e-1
     converged, message, it = gnorm <= target, "", 0
     if idx.size == 0:
         converged, message = True, "no free variables"
+    reuse_next, reused_in_row = False, 0
     while not converged and not stop and it < max_iter:
-        Hf = H[idx][:, idx]
-        if shift == "auto":
-            p, tau, tries = _shifted_newton_step(chol, Hf, gf, last_tau)
+        if reuse_next:                      # simplified Newton: the last factorization again
+            p, tau, tries, used = -chol.solve(gf), 0.0, 0, chol.backend + " (reused)"
+            reused_in_row += 1
+        elif shift == "auto":
+            Hf = H if free is None else H[idx][:, idx]
+            reused_in_row = 0
+            p, tau, tries = _shifted_newton_step(chol, Hf, gf, last_tau, shift_floor)
             if p is None:
                 message = "no shift made the Hessian positive definite"
                 break
             last_tau = tau
             used = chol.backend
         else:
+            Hf = H if free is None else H[idx][:, idx]
             with warnings.catch_warnings(), np.errstate(all="ignore"):
                 warnings.simplefilter("ignore")   # SciPy's MatrixRankWarning: checked below
                 try:
@@ -618,7 +718,17 @@ def minimize_newton(fun, x0, *, free=None, tol: float = 1e-8, atol: float = 1e-1
             xt[idx] = x[idx] + p
         x = xt
         it += 1
-        f, g, H = _call(fun, x, 2, n)
+        g_before = gnorm
+        if reuse > 0:
+            f, g, _ = _call(fun, x, 1, n)
+            gnorm = float(np.linalg.norm(g[idx]))
+            reuse_next = bool(shift == "auto" and tau == 0.0 and alpha == 1.0
+                              and reused_in_row < reuse and gnorm <= _REUSE_RATE * g_before
+                              and gnorm > target)
+            if not reuse_next and gnorm > target and math.isfinite(f):
+                f, g, H = _call(fun, x, 2, n)
+        else:
+            f, g, H = _call(fun, x, 2, n)
         gf = g[idx]
         gnorm = float(np.linalg.norm(gf))
         if not math.isfinite(f) or not math.isfinite(gnorm):
@@ -636,14 +746,20 @@ def minimize_newton(fun, x0, *, free=None, tol: float = 1e-8, atol: float = 1e-1
                         iterations=it, message=message, history=history)
 
 
-def _shifted_newton_step(chol, H, g, last_tau):
+def _shifted_newton_step(chol, H, g, last_tau, shift_floor=_SHIFT_FLOOR):
     """Solve (H + tau I) p = -g with the smallest tau of the geometric sequence for which
-    H + tau I is positive definite; return (p, tau, factorizations tried)."""
-    tries = 1
-    if chol.factorize(H, shift=0.0):
-        return -chol.solve(g), 0.0, tries
+    H + tau I is positive definite; return (p, tau, factorizations tried).
+
+    After a shifted step, the sequence starts at a quarter of the last shift, without trying
+    tau = 0 first, until that quarter falls below the floor (an indefinite phase then costs one
+    factorization per step, not two)."""
     diag = np.abs(H.diagonal())
-    floor = _SHIFT_FLOOR * (float(diag.mean()) if diag.size and diag.mean() > 0 else 1.0)
+    floor = shift_floor * (float(diag.mean()) if diag.size and diag.mean() > 0 else 1.0)
+    tries = 0
+    if not _SHIFT_RESTART * last_tau >= floor:
+        tries = 1
+        if chol.factorize(H, shift=0.0):
+            return -chol.solve(g), 0.0, tries
     tau = max(floor, _SHIFT_RESTART * last_tau)
     for _ in range(_MAX_SHIFTS):
         tries += 1

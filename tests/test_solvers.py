@@ -351,6 +351,10 @@ def test_continuation_verbose_and_stops_on_failure(capsys):
     (dict(shift="levenberg"), "shift"),
     (dict(backend="pardiso"), "backend"),
     (dict(callback=3), "callable"),
+    (dict(shift_floor=0.0), "shift_floor"),
+    (dict(shift_floor=np.nan), "shift_floor"),
+    (dict(reuse=-1), "reuse"),
+    (dict(reuse=1.5), "reuse"),
 ])
 def test_bad_arguments_of_newton(kwargs, match):
     args = dict(x0=np.zeros(2))
@@ -380,3 +384,63 @@ def test_no_nan_escapes_a_singular_plain_newton():
                           np.zeros(2), shift="none")
     assert not res.converged and "singular" in res.message
     assert np.all(np.isfinite(res.x))
+
+
+def test_reused_factorizations_reach_the_same_minimum_with_fewer_factorizations():
+    n = 200
+    x0 = np.tile([-1.2, 1.0], n // 2)
+    plain = minimize_newton(rosenbrock, x0, tol=1e-14, atol=1e-10, max_iter=500)
+    lazy = minimize_newton(rosenbrock, x0, tol=1e-14, atol=1e-10, max_iter=500, reuse=3)
+    assert lazy.converged
+    np.testing.assert_allclose(lazy.x, plain.x, atol=1e-9)
+    reused = [r for r in lazy.history[1:] if r.backend.endswith("(reused)")]
+    assert reused and all(r.factorizations == 0 and r.shift == 0.0 for r in reused)
+    assert (sum(r.factorizations for r in lazy.history)
+            < sum(r.factorizations for r in plain.history))
+    e = np.array([r.energy for r in lazy.history])
+    assert np.all(np.diff(e) <= 1e-12 * np.abs(e[:-1]))
+
+
+def test_a_smaller_shift_floor_shifts_less():
+    """A Hessian with one tiny negative eigenvalue (-1e-7 beside 1): the default floor shifts
+    by 1e-3 of the mean diagonal, a floor of 1e-8 by about what is needed."""
+    a = np.ones(10)
+    a[0] = -1e-7
+
+    def fun(x, need):
+        f = 0.5 * a @ x**2 + 0.25 * x[0] ** 4
+        if need == 0:
+            return f, None, None
+        return f, a * x + np.r_[x[0] ** 3, np.zeros(9)], (
+            sp.diags(a + np.r_[3 * x[0] ** 2, np.zeros(9)], format="csr") if need == 2 else None)
+
+    x0 = np.r_[1e-5, np.ones(9)]
+    big = minimize_newton(fun, x0, tol=1e-12)
+    small = minimize_newton(fun, x0, tol=1e-12, shift_floor=1e-8)
+    assert big.converged and small.converged
+    assert big.history[1].shift >= 5e-4 > 1e-5 > small.history[1].shift > 1e-7
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_repeated_factorizations_on_one_pattern(backend):
+    """Same CSR pattern, new values each time (the cached symmetric path): every solve is
+    right, an indefinite matrix in between does not spoil the next, asymmetry is refused."""
+    A = random_spd(120, 5)
+    rng = np.random.default_rng(1)
+    chol = SparseCholesky(backend=backend)
+    for k in range(4):
+        M = A.copy()
+        M.data = M.data * (1 + 0.1 * k)
+        if k == 2:
+            N = M.copy()
+            N.data = -N.data
+            assert not chol.factorize(N)
+        assert chol.factorize(M, shift=0.1 * k)
+        b = rng.standard_normal(120)
+        x = chol.solve(b)
+        assert np.linalg.norm(M @ x + 0.1 * k * x - b) <= 1e-10 * np.linalg.norm(b)
+    assert chol.analyses == 1
+    bad = A.copy()
+    bad.data = bad.data + rng.standard_normal(bad.nnz)
+    with pytest.raises(ValueError, match="symmetric"):
+        chol.factorize(bad)
