@@ -38,6 +38,7 @@ import numpy as np
 
 __all__ = [
     "interactive_mesh",
+    "interactive_mesh_sequence",
     "InteractiveView",
     "MAX_INTERACTIVE_FACES",
     "plot_triangles_2d",
@@ -434,6 +435,110 @@ def interactive_mesh(V, F, scalars=None, *, height=450, title=None, flat_shading
         scene=dict(aspectmode=aspectmode,
                    xaxis=dict(visible=False), yaxis=dict(visible=False),
                    zaxis=dict(visible=False)),
+        paper_bgcolor="white", showlegend=False,
+    )
+    return InteractiveView(fig, height=height, n_faces=len(F), caption=caption)
+
+
+def interactive_mesh_sequence(shapes, F, scalars=None, *, labels=None, height=480, title=None,
+                              color="#9db4d3", colorscale="Viridis", cmin=None, cmax=None,
+                              colorbar_title=None, slider_prefix="shape ",
+                              max_faces=MAX_INTERACTIVE_FACES, caption=None) -> InteractiveView:
+    """A rotatable 3D view of a sequence of meshes with one connectivity, with a slider.
+
+    For discrete paths (geodesics, EXP sequences, animations): the slider switches the
+    vertex positions (and colours) of one plotly ``Mesh3d`` in the browser, so it works in the
+    static book without a kernel. The axes keep one box for the whole sequence (the shapes
+    do not jump while sliding).
+
+    Parameters
+    ----------
+    shapes : (K, n, 3) array_like
+        The vertex positions of each shape.
+    F : (m, 3) array_like of int
+        The common triangles.
+    scalars : (K, n) or (K, m) array_like, optional
+        Values per vertex or per face of each shape; the colour range is shared (``cmin``,
+        ``cmax`` default to the range over all shapes).
+    labels : sequence of str, optional
+        Slider labels (default ``"0" … "K-1"``).
+    height, title, color, colorscale, colorbar_title, max_faces, caption
+        As :func:`interactive_mesh`.
+    slider_prefix : str
+        Text before the current label above the slider.
+
+    Returns
+    -------
+    InteractiveView
+
+    Raises
+    ------
+    ValueError
+        Malformed arrays, labels of the wrong length, or too many faces.
+    """
+    import plotly.graph_objects as go
+
+    P = np.asarray(shapes, dtype=float)
+    if P.ndim != 3 or P.shape[2] != 3 or P.shape[0] < 1:
+        raise ValueError(f"shapes must have shape (K, n, 3), got {P.shape}")
+    if not np.all(np.isfinite(P)):
+        raise ValueError("shapes have non-finite coordinates")
+    V0, F = _as_mesh(P[0], F)
+    if len(F) > max_faces:
+        raise ValueError(f"the mesh has {len(F)} faces; interactive views accept at most "
+                         f"{max_faces}")
+    K = P.shape[0]
+    labels = [str(k) for k in range(K)] if labels is None else [str(x) for x in labels]
+    if len(labels) != K:
+        raise ValueError(f"labels must have one entry per shape ({K}), got {len(labels)}")
+    S = None
+    if scalars is not None:
+        S = np.asarray(scalars, dtype=float)
+        if S.ndim != 2 or S.shape[0] != K or S.shape[1] not in (P.shape[1], len(F)):
+            raise ValueError(f"scalars must have shape ({K}, n) or ({K}, m), got {S.shape}")
+        if not np.all(np.isfinite(S)):
+            raise ValueError("scalars have non-finite values")
+        where = "vertex" if S.shape[1] == P.shape[1] else "cell"
+        cmin = float(S.min()) if cmin is None else float(cmin)
+        cmax = float(S.max()) if cmax is None else float(cmax)
+
+    def rounded(a):      # float32 precision, as plain JSON numbers (slider arguments)
+        return [float(f"{v:.7g}") for v in np.asarray(a, dtype=np.float32)]
+
+    Fi = _compact_ints(F)
+    P32 = P.astype(np.float32)
+    mesh_kw = dict(x=P32[0, :, 0], y=P32[0, :, 1], z=P32[0, :, 2], i=Fi[:, 0], j=Fi[:, 1], k=Fi[:, 2], flatshading=True, hoverinfo="skip",
+                   lighting=dict(ambient=0.45, diffuse=0.7, specular=0.15, roughness=0.6),
+                   name="mesh")
+    if S is not None:
+        mesh_kw.update(intensity=S[0].astype(np.float32), intensitymode=where,
+                       colorscale=colorscale,
+                       cmin=cmin, cmax=cmax, showscale=True,
+                       colorbar=dict(title=dict(text=colorbar_title or "")))
+    else:
+        mesh_kw.update(color=color)
+    steps = []
+    for k in range(K):
+        upd = {"x": [rounded(P[k, :, 0])], "y": [rounded(P[k, :, 1])],
+               "z": [rounded(P[k, :, 2])]}
+        if S is not None:
+            upd["intensity"] = [rounded(S[k])]
+        steps.append(dict(method="restyle", args=[upd, [0]], label=labels[k]))
+    lo, hi = P.reshape(-1, 3).min(axis=0), P.reshape(-1, 3).max(axis=0)
+    pad = 0.03 * float(np.max(hi - lo)) + 1e-12
+    lo, hi = lo - pad, hi + pad
+    ext = hi - lo
+    ratio = ext / ext.max()
+    axes = {f"{c}axis": dict(visible=False, range=[float(lo[i]), float(hi[i])], autorange=False)
+            for i, c in enumerate("xyz")}
+    fig = go.Figure([go.Mesh3d(**mesh_kw)])
+    fig.update_layout(
+        height=int(height), margin=dict(l=0, r=0, t=40 if title else 0, b=10),
+        title=dict(text=_html.escape(title)) if title else None,
+        scene=dict(aspectmode="manual", aspectratio=dict(x=float(ratio[0]), y=float(ratio[1]),
+                                                         z=float(ratio[2])), **axes),
+        sliders=[dict(active=0, steps=steps, pad=dict(t=10, b=10),
+                      currentvalue=dict(prefix=slider_prefix))],
         paper_bgcolor="white", showlegend=False,
     )
     return InteractiveView(fig, height=height, n_faces=len(F), caption=caption)

@@ -184,3 +184,39 @@ def test_colour_bar_labels_and_title_stay_inside_the_image(window_size, title):
     assert img[:, -4:].min() > 200 and img[:4, :].min() > 200 and img[-4:, :].min() > 200
     # ... and the bar is there: dark label text in the right quarter of the image
     assert img[:, 3 * window_size[0] // 4:].min() < 80
+
+
+def test_interactive_sequence_has_a_slider_over_every_shape():
+    V, F = ddg.icosphere(2)
+    shapes = np.stack([V * (1 + 0.1 * k) for k in range(4)])
+    view = plotting.interactive_mesh_sequence(shapes, F, scalars=shapes[:, :, 2],
+                                              labels=["a", "b", "c", "d"], caption="grow")
+    html = view.to_html()
+    assert 'class="ddg-interactive-figure"' in html and "<figcaption>grow</figcaption>" in html
+    _, spec = _spec(html)
+    (slider,) = spec["layout"]["sliders"]
+    assert [st["label"] for st in slider["steps"]] == ["a", "b", "c", "d"]
+    last = slider["steps"][3]["args"][0]
+    np.testing.assert_allclose(last["x"][0], shapes[3, :, 0], rtol=1e-6, atol=1e-7)
+    np.testing.assert_allclose(last["intensity"][0], shapes[3, :, 2], rtol=1e-6, atol=1e-7)
+    trace = spec["data"][0]
+    assert trace["cmin"] == pytest.approx(shapes[:, :, 2].min())
+    assert trace["cmax"] == pytest.approx(shapes[:, :, 2].max())
+    # one box for the whole sequence: the largest shape fits
+    scene = spec["layout"]["scene"]
+    assert scene["xaxis"]["range"][1] >= shapes[3, :, 0].max()
+    assert not re.search(r"https?://", html.replace("http://www.w3.org", ""))
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(shapes=np.zeros((2, 4))), "shape"),
+    (dict(labels=["only one"]), "labels"),
+    (dict(scalars=np.zeros((3, 4))), "scalars"),
+    (dict(scalars=np.full((2, 4), np.nan)), "non-finite"),
+])
+def test_interactive_sequence_errors(kwargs, match):
+    V, F = _tetra()
+    args = dict(shapes=np.stack([V, 2 * V]))
+    args.update(kwargs)
+    with pytest.raises(ValueError, match=match):
+        plotting.interactive_mesh_sequence(args.pop("shapes"), F, **args)
