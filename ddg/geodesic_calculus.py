@@ -1000,7 +1000,8 @@ def _sphere_exp2(y0, y1):
     :math:`2(y_1 - y_0) + 2(y_1 - y_2) \perp T_{y_1}S^2` with :math:`|y_2| = 1` gives
     :math:`y_2 = 2(y_0\cdot y_1)\,y_1 - y_0` (the other root is :math:`-y_0`). Evaluated with
     :math:`y_1/|y_1|`, a reflection, so that rounding errors in :math:`|y_1|` do not grow along
-    the recursion (the plain formula multiplies them by about 2 per step)."""
+    the recursion (the plain formula gives :math:`|y_2|^2 - 1 = 4c^2(|y_1|^2 - 1)`,
+    :math:`c = y_0\cdot y_1 \approx 1`: the error grows by about 4 per step)."""
     u = y1 / np.linalg.norm(y1, axis=-1, keepdims=True)
     return 2 * np.sum(y0 * u, axis=-1, keepdims=True) * u - y0
 

@@ -110,8 +110,8 @@ def _L_compare(f, K, theta, what):
 
 
 @ex.add("equals 2K sin(θ/2K) at random K and θ",
-        "all points lie on the great circle, equally spaced (sin²(φ/2) is convex in φ): K steps "
-        "of angle θ/K, each a chord of length 2 sin(θ/2K).")
+        "all points lie on the great circle, equally spaced (Jensen: sin²(φ/2) is increasing, "
+        "and convex for φ ≤ π/2): K steps of angle θ/K, each a chord of length 2 sin(θ/2K).")
 def _(answer):
     rng = np.random.default_rng(90)
     K = rng.integers(2, 40, 8).astype(float)
@@ -298,7 +298,8 @@ def _exp_wrongs(p, V1, K):
          "each step must use the previous step y_{k−1} − y_{k−2}."),
         (antipodal, "y_k = −y_{k−2} is the other root of |y_k| = 1; take the one near the path."),
         (plain, "the plain recursion 2(y_{k−2}·y_{k−1}) y_{k−1} − y_{k−2} multiplies rounding "
-         "errors of |y_{k−1}| by about 2 per step: reflect with y_{k−1}/|y_{k−1}|."),
+         "errors of |y_{k−1}| by about 4 per step (|y_k|² − 1 = 4c²(|y_{k−1}|² − 1), "
+         "c = y_{k−2}·y_{k−1} ≈ 1): reflect with y_{k−1}/|y_{k−1}|."),
     ]
 
 
