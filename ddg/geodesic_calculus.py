@@ -505,6 +505,20 @@ def parallel_transport_ode(chart, path, W0, t_eval=(0.0, 1.0), *, rtol=1e-12, at
     return sol.y.T
 
 
+def _path_samples(path, t):
+    if not callable(path):
+        raise ValueError("path must be a callable t -> (y, ydot) on arrays of times")
+    out = path(t)
+    if not isinstance(out, tuple) or len(out) != 2:
+        raise ValueError("path(t) must return the pair (y, ydot)")
+    y = _array(out[0], "path(t)[0]", last=2)
+    yd = _array(out[1], "path(t)[1]", last=2)
+    if y.shape != (t.size, 2) or yd.shape != (t.size, 2):
+        raise ValueError(f"path(t) must return two ({t.size}, 2) arrays for {t.size} times, got "
+                         f"{y.shape} and {yd.shape}")
+    return y, yd
+
+
 def _gauss(n):
     x, wq = np.polynomial.legendre.leggauss(n)
     return (x + 1) / 2, wq / 2
@@ -518,7 +532,7 @@ def curve_length(chart, path, n=64):
     """
     chart = _check_chart(chart)
     t, wq = _gauss(_steps(n, "n"))
-    y, yd = (np.asarray(a, float) for a in path(t))
+    y, yd = _path_samples(path, t)
     speed2 = np.einsum("ni,nij,nj->n", yd, chart.metric(y), yd)
     return float(wq @ np.sqrt(speed2))
 
@@ -528,7 +542,7 @@ def curve_energy(chart, path, n=64):
     :func:`curve_length`)."""
     chart = _check_chart(chart)
     t, wq = _gauss(_steps(n, "n"))
-    y, yd = (np.asarray(a, float) for a in path(t))
+    y, yd = _path_samples(path, t)
     return float(wq @ np.einsum("ni,nij,nj->n", yd, chart.metric(y), yd))
 
 

@@ -483,6 +483,10 @@ def test_bad_input(sphere):
         gc.annulus_discrete_path([-2.0, 0.0], [2.0, 0.0], 4, 1.0, "speed")
     with pytest.raises(ValueError, match=r"\(\.\.\., d, d, d\)"):
         gc.covariant_derivative(np.zeros((2, 2, 2)), np.zeros(3), np.zeros(3), np.zeros(3))
+    with pytest.raises(ValueError, match="NaN"):
+        gc.curve_length(sphere, lambda t: (np.full((t.size, 2), np.nan), np.ones((t.size, 2))))
+    with pytest.raises(ValueError, match="two"):
+        gc.curve_energy(sphere, lambda t: (np.ones((3, 2)), np.ones((3, 2))))
     with pytest.raises(ValueError, match="t_eval"):
         gc.geodesic_ode(sphere, [0.1, 1.0], [0.1, 0.0], [0.5, 0.2])
 
