@@ -595,3 +595,31 @@ def test_long_discrete_geodesic_satisfies_the_euler_lagrange_equations(torus):
     Ys = gc.discrete_sphere_geodesic(P, Q, 500)
     w = np.sum(np.diff(Ys, axis=0) ** 2, axis=1)
     assert abs(gc.time_discrete_length(w) - 1000 * np.sin(gc.sphere_distance(P, Q) / 1000)) < 1e-10
+
+
+def test_two_steps_by_hand(sphere):
+    """K = 2 with the chord: the middle point minimizes |p − m|² + |m − q|² = 4 − 2m·(p + q)."""
+    Y = gc.discrete_sphere_geodesic(P, Q, 2)
+    assert np.allclose(Y[1], (P + Q) / np.linalg.norm(P + Q), atol=1e-15)
+    y0, y2 = np.array([0.2, 1.3]), np.array([1.1, 1.9])
+    m = gc.chart_discrete_geodesic(sphere, y0, y2, 2, "chord")[1]
+    s = sphere.point(y0) + sphere.point(y2)
+    assert np.allclose(sphere.point(m), s / np.linalg.norm(s), atol=1e-13)
+    assert np.allclose(gc.chart_discrete_log(sphere, y0, y2, 1), y2 - y0)
+
+
+def test_scaling_the_sphere(sphere):
+    """Radius 2: the metric scales by 4, the Christoffel symbols not at all, the discrete
+    geodesic of the chord keeps its points and doubles its length."""
+    big = gc.geodesic_chart("sphere", radius=2.0)
+    xi = np.array([[0.3, 1.1], [-1.0, 2.0]])
+    assert np.allclose(big.metric(xi), 4 * sphere.metric(xi))
+    assert np.allclose(big.christoffel(xi), sphere.christoffel(xi))
+    y0, y1 = np.array([0.2, 1.3]), np.array([1.1, 1.9])
+    Y1 = gc.chart_discrete_geodesic(sphere, y0, y1, 6, "chord")
+    Y2 = gc.chart_discrete_geodesic(big, y0, y1, 6, "chord")
+    assert np.abs(Y1 - Y2).max() < 1e-11
+    L1 = gc.time_discrete_length(sphere.w("chord", Y1[:-1], Y1[1:]))
+    L2 = gc.time_discrete_length(big.w("chord", Y2[:-1], Y2[1:]))
+    assert L2 == pytest.approx(2 * L1, rel=1e-13)
+    assert np.allclose(big.coordinates(big.point(xi), near=xi), xi)
