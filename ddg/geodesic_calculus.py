@@ -234,12 +234,13 @@ def _compile(args, exprs, shape):
     """A NumPy function of ``args`` returning the array ``exprs`` (flat list) of ``shape``."""
     import sympy as sp
 
-    f = sp.lambdify(args, list(exprs), modules="numpy")
+    f = sp.lambdify(args, list(exprs), modules="numpy", cse=True)
 
     def run(*arrays):
         arrays = [np.asarray(a, dtype=float) for a in arrays]
         b = np.broadcast_shapes(*(a.shape for a in arrays))
-        vals = [np.broadcast_to(np.asarray(v, dtype=float), b) for v in f(*arrays)]
+        vals = [v if isinstance(v, np.ndarray) and v.shape == b and v.dtype == float
+                else np.broadcast_to(np.asarray(v, dtype=float), b) for v in f(*arrays)]
         return np.stack(vals, axis=-1).reshape(b + shape)
     return run
 
