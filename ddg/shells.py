@@ -926,9 +926,9 @@ from ._kernels import _jit  # noqa: E402
 
 
 def _jit_inline(fn):
-    """:func:`ddg._kernels._jit`, inlined into its callers in Numba's IR (the helpers of the
-    kernels below take scratch arrays; as calls, every array argument costs a reference
-    count update, which dominated the loops)."""
+    """:func:`ddg._kernels._jit`, inlined into its callers in Numba's IR: the helpers of the
+    kernels below (which take a dozen scratch arrays each) as calls made the hinge loop of
+    the finger a third slower, measured."""
     import numba
 
     try:
@@ -1124,7 +1124,8 @@ def _nb_cross(u, v, out):
 def _nb_dihedral(P, i, j, k, l, order, gv, H, v3, v12, m312, P3):
     """Signed dihedral angle of the flap ``(i, j, k, l)`` of positions ``P``, with its
     gradient ``gv`` ``(12,)`` (``order >= 1``) and symmetrized Hessian ``H`` ``(12, 12)``
-    (``order >= 2``), as :func:`_hinge_derivatives`. ``v3`` ``(7, 3)``, ``v12`` ``(3, 12)``,
+    (``order >= 2``), as :func:`_hinge_derivatives`; ``order`` should be a compile-time
+    constant of the caller (see :func:`_nb_bending_kernel`). ``v3`` ``(7, 3)``, ``v12`` ``(3, 12)``,
     ``m312`` ``(4, 3, 12)``, ``P3`` ``(3, 3)`` are scratch. Returns ``(theta, w, ok)``
     with the hinge weight ``w = |e|^2 / d_e = 6 |e|^2 / (|N_0| + |N_1|)`` in passing, ``ok``
     False on a zero-area face (nothing else written)."""
