@@ -1228,10 +1228,11 @@ def _nb_dihedral(P, i, j, k, l, order, gv, H, v3, v12, m312, P3):
 
 
 @_jit_inline
-def _nb_area(P, i, j, k, order, slot, dS, HS, e1, e2, Hp, K, HE, Hx):
+def _nb_area(P, i, j, k, order, s2, dS, HS, e1, e2, Hp, K, HE, Hx):
     """Area of the triangle ``(i, j, k)`` of ``P``; for ``order >= 1`` adds its gradient to
     ``dS`` ``(12,)`` and for ``order >= 2`` its Hessian to ``HS`` ``(12, 12)`` at the flap
-    slots ``slot`` ``(3,)`` of its corners (as :func:`_area_derivatives`)."""
+    slots ``(0, 1, s2)`` of its corners (as :func:`_area_derivatives`)."""
+    slot = (0, 1, s2)
     for d in range(3):
         e1[d] = P[j, d] - P[i, d]
         e2[d] = P[k, d] - P[i, d]
@@ -1269,18 +1270,18 @@ def _nb_area(P, i, j, k, order, slot, dS, HS, e1, e2, Hp, K, HE, Hx):
 
 
 @_jit_inline
-def _nb_hinge_weight(P, i, j, k, l, order, dw, d2w, dS, HS, slots, e1, e2, Hp, K, HE, Hx):
+def _nb_hinge_weight(P, i, j, k, l, order, dw, d2w, dS, HS, e1, e2, Hp, K, HE, Hx):
     """``w = 3 |e|^2 / (A_0 + A_1)`` of the flap ``(i, j, k, l)``, with ``dw`` ``(12,)``
-    (``order >= 1``) and ``d2w`` ``(12, 12)`` (``order >= 2``), as :func:`_hinge_weight`;
-    ``slots`` ``(2, 3)`` = the flap slots of the two faces, ``(0, 1, 2)`` and ``(0, 1, 3)``."""
+    (``order >= 1``) and ``d2w`` ``(12, 12)`` (``order >= 2``), as :func:`_hinge_weight`; the
+    faces ``(i, j, k)`` and ``(i, j, l)`` sit at the flap slots ``(0, 1, 2)`` and ``(0, 1, 3)``."""
     if order >= 1:
         for r in range(12):
             dS[r] = 0.0
             if order >= 2:
                 for c in range(12):
                     HS[r, c] = 0.0
-    S = (_nb_area(P, i, j, k, order, slots[0], dS, HS, e1, e2, Hp, K, HE, Hx)
-         + _nb_area(P, i, j, l, order, slots[1], dS, HS, e1, e2, Hp, K, HE, Hx))
+    S = (_nb_area(P, i, j, k, order, 2, dS, HS, e1, e2, Hp, K, HE, Hx)
+         + _nb_area(P, i, j, l, order, 3, dS, HS, e1, e2, Hp, K, HE, Hx))
     L = 0.0
     for d in range(3):
         L += (P[j, d] - P[i, d]) ** 2
@@ -1356,7 +1357,6 @@ def _make_nb_bending(o1, o2):
         dS = np.zeros(12)
         HS = np.zeros((12, 12))
         M = np.empty((12, 12))
-        fslots = np.array([[0, 1, 2], [0, 1, 3]])
         e1 = np.empty(3)
         e2 = np.empty(3)
         Hp = np.empty((3, 3))
@@ -1374,7 +1374,7 @@ def _make_nb_bending(o1, o2):
             if not ok:
                 return val, h
             if o1 > 0:
-                _nb_hinge_weight(X, i, j, k, l, o1, dw, d2w, dS, HS, fslots, e1, e2, Hp, K, HE, Hx)
+                _nb_hinge_weight(X, i, j, k, l, o1, dw, d2w, dS, HS, e1, e2, Hp, K, HE, Hx)
             delta = th - tht
             val += w * delta * delta
             if not (need1 or need2):

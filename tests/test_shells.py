@@ -187,7 +187,6 @@ def test_compiled_hinge_helpers_match_numpy_twins():
     w, dw, d2w = shells._hinge_weight(X, fl, 2)
     scratch = [np.empty(3) for _ in range(2)] + [np.empty((3, 3)), np.empty((3, 6)), np.empty((6, 6)),
                                                  np.empty((9, 9))]
-    fslots = np.array([[0, 1, 2], [0, 1, 3]])
     for h, (i, j, k, l) in enumerate(fl):
         gv, H = np.zeros(12), np.zeros((12, 12))
         t, wh, ok = shells._nb_dihedral(X, i, j, k, l, 2, gv, H, np.empty((7, 3)), np.empty((3, 12)),
@@ -196,7 +195,7 @@ def test_compiled_hinge_helpers_match_numpy_twins():
         assert np.allclose(gv, dth[h].reshape(-1), rtol=1e-12, atol=1e-13)
         assert np.abs(H - d2th[h]).max() <= 1e-12 * np.abs(d2th[h]).max()
         g, G = np.zeros(12), np.zeros((12, 12))
-        shells._nb_hinge_weight(X, i, j, k, l, 2, g, G, np.zeros(12), np.zeros((12, 12)), fslots, *scratch)
+        shells._nb_hinge_weight(X, i, j, k, l, 2, g, G, np.zeros(12), np.zeros((12, 12)), *scratch)
         assert np.abs(g - dw[h]).max() <= 1e-12 * np.abs(dw[h]).max()
         assert np.abs(G - d2w[h]).max() <= 1e-12 * np.abs(d2w[h]).max()
 
