@@ -26,6 +26,10 @@ parts:
       - file: book/elasticity
       - file: book/gamma-convergence
       - file: book/discrete-shells
+  - caption: Shape space
+    chapters:
+      - file: book/geodesic-calculus
+      - file: book/shell-space
   - caption: Back matter
     chapters:
       - file: book/references

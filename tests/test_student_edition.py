@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import re
 from pathlib import Path
 
 import pytest
@@ -113,6 +114,25 @@ def test_edition_has_every_chapter_and_no_solution(edition):
                 expected.append(s)
         assert [s for s in (_src(c) for c in student["cells"]) if s in expected] == expected
         assert summary[name] >= 1, f"{name}: no solution found to remove"
+        # every exercise statement survives, also one sharing a cell with a solution-end
+        labels = lambda t: re.findall(r"\{exercise\}[^\n]*\n:label: (\S+)", t)  # noqa: E731
+        assert labels(text) == labels("\n".join(_src(c) for c in original["cells"])), name
+
+
+def test_what_follows_a_solution_end_in_its_cell_is_kept():
+    nb = {"cells": [
+        {"cell_type": "markdown", "source": "```{exercise} One\n:label: a\n\nDo it.\n```"},
+        {"cell_type": "markdown", "source": "```{solution-start} a\n:class: dropdown\n```"},
+        {"cell_type": "code", "source": "answer = 42"},
+        {"cell_type": "markdown", "source": "```{solution-end}\n```\n\n```{exercise} Two\n"
+                                            ":label: b\n\nAgain.\n```"},
+        {"cell_type": "markdown", "source": "```{solution-start} b\n```"},
+        {"cell_type": "markdown", "source": "```{solution-end}\n```"},
+    ]}
+    student, n = se.strip_solutions(nb)
+    texts = [_src(c) for c in student["cells"]]
+    assert n == 2 and len(texts) == 2
+    assert texts[1].startswith("```{exercise} Two") and "solution" not in texts[1]
 
 
 @pytest.mark.parametrize("name", NOTEBOOKS)

@@ -6,8 +6,9 @@ OUT (default ``_build/student``) receives
 
 - every chapter notebook of ``_toc.yml``, with each solution removed: every cell from a
   markdown cell that starts with a ``{solution-start}`` directive through the markdown cell
-  with the matching ``{solution-end}``, inclusive, and every ``{solution}`` directive block
-  inside a markdown cell (the rest of that cell is kept). Exercise boxes and the stub cells
+  with the matching ``{solution-end}``, inclusive (what follows the ``{solution-end}``
+  directive in its cell, such as the next exercise, is kept), and every ``{solution}``
+  directive block inside a markdown cell (the rest of that cell is kept). Exercise boxes and the stub cells
   (``raise NotImplementedError  # your code here``) stay;
 - ``data/``: the data files the notebooks read (a copy of ``book/data``);
 - ``ddg/``: a copy of the Python package, so that ``import ddg`` works from that folder;
@@ -76,6 +77,19 @@ def strip_solution_directives(text: str, where: str = "cell") -> str:
     return re.sub(r"\n{3,}", "\n\n", result).strip("\n")
 
 
+def _after_directive(text: str) -> str:
+    """The text of a markdown cell after its opening directive block (fence to fence)."""
+    lines = text.splitlines(keepends=True)
+    m = re.match(r"^\s*(`{3,}|:{3,})", lines[0]) if lines else None
+    if m is None:
+        return ""
+    fence = m.group(1)
+    for i in range(1, len(lines)):
+        if lines[i].strip() == fence:
+            return "".join(lines[i + 1:])
+    return ""
+
+
 def strip_solutions(nb: dict, where: str = "notebook") -> tuple[dict, int]:
     """Return ``(student_nb, n_removed)``: ``nb`` without solutions (``nb`` is not changed).
 
@@ -98,6 +112,14 @@ def strip_solutions(nb: dict, where: str = "notebook") -> tuple[dict, int]:
                 raise SolutionMarkupError(f"{where}: cell {k} ends a solution never started")
             inside = None
             removed += 1
+            rest = _after_directive(text)
+            if not rest.strip():
+                continue
+            # what follows the solution-end directive in the same cell (often the next
+            # exercise's statement) belongs to the student edition
+            cell = json.loads(json.dumps(cell))
+            cell["source"] = rest.lstrip("\n").splitlines(keepends=True)
+            cells.append(cell)
             continue
         if inside is not None:
             continue
