@@ -133,6 +133,7 @@ __all__ = [
     "bending_strip_table",
     "BendingStripRow",
     "BendingStripTable",
+    "clamped_plate_deflection_fd",
     "CLAMPED_SQUARE_DEFLECTION",
     "cylindrical_bending_limit",
     "ElasticitySolution",
@@ -923,6 +924,96 @@ def kirchhoff_plate_deflection(support: str, n: int, *, nu: float = 0.3) -> floa
     0.00137
     """
     return kirchhoff_plate_solution(support, n, nu=nu).center_deflection
+
+
+def clamped_plate_deflection_fd(A, n: int) -> float:
+    r"""Centre deflection of the clamped unit square under a unit load for the plate energy
+    :math:`\frac12\int k^{\mathsf T}A\,k - \int w`, :math:`k = (w_{xx}, w_{yy}, w_{xy})`, by finite
+    differences.
+
+    Any constant symmetric bending tensor ``A`` (3 × 3, positive semi-definite): the
+    Kirchhoff plate of stiffness :math:`D` is :math:`A = D\,[[1, 1, 0], [1, 1, 0], [0, 0, 0]]`
+    (its :math:`\det\nabla^2 w` term integrates to zero when clamped), so
+    ``clamped_plate_deflection_fd(K, n)`` with that ``A`` and :math:`D = 1` tends to
+    :data:`CLAMPED_SQUARE_DEFLECTION`; anisotropic tensors, such as the limit of the hinge
+    energy on a regular grid (:func:`ddg.shells.grid_hinge_plate_tensor`), are what this is
+    for. Nodes :math:`ih`, :math:`h = 1/(n + 1)`; :math:`w = 0` on the boundary and the
+    clamped slope by mirrored ghost nodes; second differences (centred, the mixed one from
+    the centred first differences) at every node, trapezoidal quadrature. The error is
+    :math:`O(h^2)` (Richardson: :math:`(4w_{2n+1} - w_n)/3`).
+
+    Parameters
+    ----------
+    A : (3, 3) array_like
+        Symmetric bending tensor in :math:`(w_{xx}, w_{yy}, w_{xy})`.
+    n : int
+        Interior nodes per direction, odd (so that one is the centre), ``n >= 3``.
+
+    Returns
+    -------
+    float
+        :math:`w(\frac12, \frac12)` for the load :math:`q = 1` (scale: :math:`w\,q a^4`).
+
+    Raises
+    ------
+    ValueError
+        ``A`` not a finite symmetric 3 × 3 matrix, or ``n`` not an odd integer >= 3.
+
+    Examples
+    --------
+    >>> K = [[1, 1, 0], [1, 1, 0], [0, 0, 0]]
+    >>> round(clamped_plate_deflection_fd(K, 63), 5)     # 0.00126532 + O(h^2)
+    0.00127
+    """
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spla
+
+    A = np.asarray(A, dtype=np.float64)
+    if A.shape != (3, 3) or not np.all(np.isfinite(A)) or np.abs(A - A.T).max() > 1e-12 * (
+            np.abs(A).max() + 1e-300):
+        raise ValueError(f"A must be a finite symmetric 3 x 3 matrix, got {A.tolist()}")
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 3 or n % 2 == 0:
+        raise ValueError(f"n must be an odd integer >= 3, got {n!r}")
+    n = int(n)
+    h = 1.0 / (n + 1)
+    m = n + 2                                  # nodes 0 … n + 1, the unknowns 1 … n
+    rows = np.arange(m)
+
+    def op(offsets):
+        # (m, n) matrix of sum_c coeff * w_{i + off}, with w_0 = w_{m-1} = 0 and mirrored
+        # ghosts w_{-1} = w_1, w_m = w_{m-2} (zero slope at the clamped edges)
+        R, C, V = [], [], []
+        for off, c in offsets:
+            j = rows + off
+            j = np.where(j == -1, 1, np.where(j == m, m - 2, j))
+            keep = (j >= 1) & (j <= n)
+            R.append(rows[keep]); C.append(j[keep] - 1); V.append(np.full(keep.sum(), c))
+        return sp.csr_matrix((np.concatenate(V), (np.concatenate(R), np.concatenate(C))),
+                             shape=(m, n))
+
+    D2 = op([(1, 1.0), (0, -2.0), (-1, 1.0)]) / h**2
+    D1 = op([(1, 0.5), (-1, -0.5)]) / h
+    E = op([(0, 1.0)])
+    ops = [sp.kron(D2, E), sp.kron(E, D2), sp.kron(D1, D1)]
+    t = np.ones(m)
+    t[[0, -1]] = 0.5
+    Wq = sp.diags(np.kron(t, t) * h * h)
+    H = sum(A[a, b] * (ops[a].T @ Wq @ ops[b]) for a in range(3) for b in range(3) if A[a, b])
+    load = np.full(n * n, h * h)
+    H = sp.csc_matrix(H) if sp.issparse(H) else None
+    w = None
+    if H is not None and H.nnz:
+        import warnings
+
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")      # SciPy's MatrixRankWarning: checked below
+            try:
+                w = spla.spsolve(H, load)
+            except RuntimeError:                 # SuperLU: exactly singular
+                w = None
+    if w is None or not np.all(np.isfinite(w)):
+        raise ValueError("the plate energy of A is not coercive (singular system)")
+    return float(w[(n // 2) * n + n // 2])
 
 
 # --------------------------------------------------------------------------------------

@@ -70,6 +70,7 @@ __all__ = [
     "bending_energy",
     "DERIVATIVES",
     "dihedral_angle_derivatives",
+    "grid_hinge_plate_tensor",
     "membrane_density",
     "membrane_energy",
     "shape_operator_bending_energy",
@@ -1679,6 +1680,51 @@ def _shape_operator_energy(X, Y, topo, alpha, beta, names):
             C = np.broadcast_to(cols[:, None, :], P.shape).reshape(-1)
             out[name] = sp.coo_matrix((P.reshape(-1), (R, C)), shape=(3 * n, 3 * n)).tocsr()
     return out
+
+
+def grid_hinge_plate_tensor(gamma: float = 1.0) -> np.ndarray:
+    r"""The plate that :math:`\gamma W^{DS}_{\mathrm{bend}}` becomes on the regular grid of
+    :func:`ddg.grid` for small deflections: the bending tensor :math:`A` of
+    :math:`\frac12\int k^{\mathsf T}A\,k`, :math:`k = (w_{xx}, w_{yy}, w_{xy})`.
+
+    Deflect the flat grid (cells :math:`h \times h`, each split by its diagonal from
+    :math:`(0, 0)` to :math:`(h, h)`) by a smooth height :math:`\varepsilon w(x, y)`. The
+    dihedral angle of an interior edge is, to leading order, the jump of the slope across it,
+    :math:`\theta_E = \varepsilon[\partial_{n_E}w]`, and Taylor expansion of the linear
+    interpolants of the two faces about the edge gives, per cell: an edge along :math:`x`
+    :math:`\theta = \varepsilon h(w_{yy} + w_{xy})`, one along :math:`y`
+    :math:`\varepsilon h(w_{xx} + w_{xy})`, the diagonal :math:`-\sqrt2\,\varepsilon h\,w_{xy}`;
+    with :math:`d_E = h^2/3` for all three and :math:`|E|^2 = h^2, h^2, 2h^2`, the terms
+    :math:`\theta^2|E|^2/d_E` of a cell sum to :math:`\varepsilon^2h^2` times
+
+    .. math:: 3(w_{xx} + w_{xy})^2 + 3(w_{yy} + w_{xy})^2 + 12\,w_{xy}^2,
+
+    so :math:`\gamma W^{DS}_{\mathrm{bend}} \to \gamma\varepsilon^2\int` of it as
+    :math:`h \to 0` (first order in :math:`h`: the boundary cells are missing). For cylindrical
+    bending :math:`w = x^2/2R` it is :math:`3/R^2`, the constant 3 of the rolled strips; but it
+    is not a Kirchhoff plate, whose density is a function of :math:`\Delta w` and
+    :math:`\det\nabla^2w` only: the grid's diagonals make it anisotropic.
+
+    Parameters
+    ----------
+    gamma : float
+        The bending weight :math:`\gamma \ge 0`.
+
+    Returns
+    -------
+    (3, 3) ndarray
+        :math:`A = 2\gamma\,[[3, 0, 3], [0, 3, 3], [3, 3, 18]]`; pass it to
+        :func:`ddg.plates.clamped_plate_deflection_fd` for the clamped plate.
+
+    Examples
+    --------
+    >>> A = grid_hinge_plate_tensor(1.0)
+    >>> k = np.array([1.0, 0.0, 0.0])            # w = x^2/2: curvature 1 across the axis
+    >>> float(k @ A @ k / 2)                     # the density 3/R^2 with R = 1
+    3.0
+    """
+    gamma = _positive_scalar(gamma, "gamma", allow_zero=True)
+    return 2.0 * gamma * np.array([[3.0, 0.0, 3.0], [0.0, 3.0, 3.0], [3.0, 3.0, 18.0]])
 
 
 def shape_operator_bending_energy(V_ref, V_def, F, alpha=0.0, beta=1.0, *, derivatives=None):

@@ -497,3 +497,30 @@ def test_bending_strip_expansion_coefficients(model, lam, kappa, a, b):
     assert abs(tab.b - b) < 0.06
     for r in tab.rows:
         assert r.mesh_error / tab.limit < 0.1 * abs(r.rel_error)
+
+
+def test_clamped_plate_fd_reproduces_kirchhoff_and_converges_at_second_order():
+    from ddg.plates import CLAMPED_SQUARE_DEFLECTION, clamped_plate_deflection_fd
+
+    K = [[1, 1, 0], [1, 1, 0], [0, 0, 0]]
+    w = [clamped_plate_deflection_fd(K, n) for n in (15, 31, 63)]
+    e = [abs(x - CLAMPED_SQUARE_DEFLECTION) for x in w]
+    assert 3.5 < e[0] / e[1] < 4.5 and 3.5 < e[1] / e[2] < 4.5, e
+    assert abs((4 * w[2] - w[1]) / 3 - CLAMPED_SQUARE_DEFLECTION) < 2e-7
+    # the det term integrates to zero when clamped: adding it changes nothing (to O(h^2))
+    K_nu = [[1, 0.7, 0], [0.7, 1, 0], [0, 0, 0.6]]     # D[(Δw)^2 - 2(1-nu) det] with nu = 0.7
+    assert abs(clamped_plate_deflection_fd(K_nu, 63) - w[2]) < 3e-6
+    # stiffer tensor, smaller deflection; scaling A by c divides w by c
+    assert clamped_plate_deflection_fd(2 * np.array(K), 31) == pytest.approx(w[1] / 2, rel=1e-12)
+
+
+@pytest.mark.parametrize("A, n, match", [
+    (np.eye(2), 15, "3 x 3"), ([[1, 2, 0], [0, 1, 0], [0, 0, 1]], 15, "symmetric"),
+    (np.full((3, 3), np.nan), 15, "finite"), (np.eye(3), 16, "odd"), (np.eye(3), 1, "odd"),
+    (np.eye(3), 15.0, "odd"), (np.zeros((3, 3)), 15, "coercive"),
+])
+def test_clamped_plate_fd_errors(A, n, match):
+    from ddg.plates import clamped_plate_deflection_fd
+
+    with pytest.raises(ValueError, match=match):
+        clamped_plate_deflection_fd(A, n)

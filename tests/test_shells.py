@@ -825,3 +825,36 @@ def test_static_finishes_when_rounding_stalls_the_line_search():
     if "rounding" in res.message:          # the stall happened: a backtrack, then full steps
         assert any(r.step_length < 1 for r in records[2:])
         assert records[-1].step_length == 1.0
+
+
+# -- the plate limit of the hinge energy on the regular grid ----------------------------------
+def test_grid_hinge_plate_tensor_is_the_small_deflection_limit():
+    """gamma W_bend of the regular grid deflected by eps w tends to (eps^2/2) int k^T A k,
+    with an error O(h) (the boundary cells), for a height field with all three second
+    derivatives."""
+    import sympy as s
+
+    X, Y = s.symbols("x y")
+    W = s.sin(2 * X + Y) * s.cos(X - 3 * Y)
+    f = s.lambdify((X, Y), W)
+    second = [s.lambdify((X, Y), s.diff(W, *v)) for v in ((X, X), (Y, Y), (X, Y))]
+    g = np.linspace(0.0, 1.0, 1001)
+    gx, gy = np.meshgrid(g, g, indexing="ij")
+    k = np.stack([d(gx, gy) for d in second])
+    A = shells.grid_hinge_plate_tensor(1.0)
+    dens = 0.5 * np.einsum("aij,ab,bij->ij", k, A, k)
+    tw = np.ones_like(g)
+    tw[[0, -1]] = 0.5
+    tw /= tw.sum()
+    exact = float(np.einsum("i,j,ij->", tw, tw, dens))
+    eps, errors = 1e-4, []
+    for n in (16, 32, 64):
+        V, F = ddg.grid(n, n)
+        Vd = V.copy()
+        Vd[:, 2] = eps * f(V[:, 0], V[:, 1])
+        errors.append(abs(shells.bending_energy(V, Vd, F) / eps**2 / exact - 1))
+    assert errors[-1] < 0.02
+    assert 1.8 < errors[0] / errors[1] < 2.4 and 1.8 < errors[1] / errors[2] < 2.4, errors
+    np.testing.assert_allclose(shells.grid_hinge_plate_tensor(0.5), 0.5 * A, rtol=1e-15)
+    with pytest.raises(ValueError, match="gamma"):
+        shells.grid_hinge_plate_tensor(-1.0)
