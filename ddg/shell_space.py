@@ -340,6 +340,9 @@ _REUSE = 3
 # The gradient target is never below this times the gradient of a 10 % stretch of S_A (per
 # free shape): the gradient's own rounding error is about 1e-15 of that.
 _NOISE = 1e-12
+# E^K is a sum of non-negative terms: its rounding error is a few ulps of E^K, and the Armijo
+# test allows that much (without it, the last Newton steps backtracked on noise).
+_ENERGY_RTOL = 1e-13
 
 @dataclass
 class GeodesicResult:
@@ -555,7 +558,7 @@ def discrete_geodesic(S_A, S_B, F, K, *, energy=None, fixed=None, init="cascadic
             raise ValueError("init must start at S_A and end at S_B")
         init = "array"
     options = dict(tol=tol, atol=atol, max_iter=max_iter, backend=backend,
-                   shift_floor=_SHIFT_FLOOR, reuse=_REUSE)
+                   shift_floor=_SHIFT_FLOOR, reuse=_REUSE, energy_rtol=_ENERGY_RTOL)
     levels = []
     res = _geodesic_level(SA, SB, topo, K, energy, fix, abc, init, start, options, callback,
                           verbose, levels)

@@ -548,7 +548,8 @@ def _call(fun, x, need, n):
 def minimize_newton(fun, x0, *, free=None, tol: float = 1e-8, atol: float = 1e-12,
                     max_iter: int = 100, line_search: str = "armijo", shift: str = "auto",
                     backend: str = "auto", callback=None, verbose: bool = False,
-                    shift_floor: float = _SHIFT_FLOOR, reuse: int = 0) -> NewtonResult:
+                    shift_floor: float = _SHIFT_FLOOR, reuse: int = 0,
+                    energy_rtol: float = 0.0) -> NewtonResult:
     r"""Minimize a smooth energy with Newton's method, a modified Cholesky and a line search.
 
     Parameters
@@ -599,6 +600,13 @@ def minimize_newton(fun, x0, *, free=None, tol: float = 1e-8, atol: float = 1e-1
         a reused step that does not cut it by 10 again, or needs backtracking, hands back to
         a fresh factorization. Each reused step is still downhill (the factor is positive
         definite). Default 0: every step factorizes.
+    energy_rtol : float
+        Rounding allowance of the Armijo test: a step is accepted when
+        :math:`E(x + \alpha p) \le E(x) + 10^{-4}\alpha\,g\cdot p + \text{energy\_rtol}\,|E(x)|`.
+        Near a minimum the decrease Newton predicts, :math:`\frac12|g\cdot p|`, falls below the
+        rounding error of :math:`E`, and without the allowance the line search backtracks on
+        noise. Sensible only for an energy that is a sum of non-negative terms (its rounding
+        error is then a few ulps of :math:`|E|`), e.g. ``1e-13``; default 0.
 
     Returns
     -------
@@ -634,6 +642,8 @@ def minimize_newton(fun, x0, *, free=None, tol: float = 1e-8, atol: float = 1e-1
         raise ValueError("tol and atol cannot both be 0")
     if isinstance(reuse, bool) or not isinstance(reuse, (int, np.integer)) or reuse < 0:
         raise ValueError(f"reuse must be an integer >= 0, got {reuse!r}")
+    if not (isinstance(energy_rtol, (int, float, np.floating)) and 0 <= energy_rtol < 1e-6):
+        raise ValueError(f"energy_rtol must be a number in [0, 1e-6), got {energy_rtol!r}")
     if isinstance(max_iter, bool) or not isinstance(max_iter, (int, np.integer)) or max_iter < 0:
         raise ValueError(f"max_iter must be an integer >= 0, got {max_iter!r}")
     if line_search not in ("armijo", "none"):
@@ -699,6 +709,7 @@ def minimize_newton(fun, x0, *, free=None, tol: float = 1e-8, atol: float = 1e-1
                 break
             tau, tries, used = math.nan, 1, "scipy-lu"
         slope = float(gf @ p)
+        slack = energy_rtol * abs(f)
         alpha = 1.0
         xt = x.copy()
         if line_search == "armijo":
@@ -708,7 +719,7 @@ def minimize_newton(fun, x0, *, free=None, tol: float = 1e-8, atol: float = 1e-1
             for _ in range(_MAX_BACKTRACKS):
                 xt[idx] = x[idx] + alpha * p
                 ft = _call(fun, xt, 0, n)[0]
-                if ft <= f + _ARMIJO_C1 * alpha * slope:
+                if ft <= f + _ARMIJO_C1 * alpha * slope + slack:
                     break
                 alpha *= _BACKTRACK
             else:

@@ -355,6 +355,8 @@ def test_continuation_verbose_and_stops_on_failure(capsys):
     (dict(shift_floor=np.nan), "shift_floor"),
     (dict(reuse=-1), "reuse"),
     (dict(reuse=1.5), "reuse"),
+    (dict(energy_rtol=-1e-14), "energy_rtol"),
+    (dict(energy_rtol=0.1), "energy_rtol"),
 ])
 def test_bad_arguments_of_newton(kwargs, match):
     args = dict(x0=np.zeros(2))
@@ -444,3 +446,25 @@ def test_repeated_factorizations_on_one_pattern(backend):
     bad.data = bad.data + rng.standard_normal(bad.nnz)
     with pytest.raises(ValueError, match="symmetric"):
         chol.factorize(bad)
+
+
+def test_the_rounding_allowance_accepts_full_steps_at_the_noise_floor():
+    """A convex energy whose value carries an offset of 1e6: near the minimum the Newton
+    decrease is below its rounding error; with the allowance the full steps are taken."""
+    A = random_spd(60, 3)
+    b = np.random.default_rng(4).standard_normal(60)
+
+    def fun(x, need):
+        r = A @ x - b
+        f = 1e6 + 0.5 * x @ (A @ x) - b @ x + 0.25 * np.sum((x - 1) ** 4)
+        if need == 0:
+            return f, None, None
+        g = r + (x - 1) ** 3
+        return f, g, (sp.csr_matrix(A + sp.diags(3 * (x - 1) ** 2)) if need == 2 else None)
+
+    strict = minimize_newton(fun, np.zeros(60), tol=1e-15, atol=1e-13, max_iter=40)
+    loose = minimize_newton(fun, np.zeros(60), tol=1e-15, atol=1e-13, max_iter=40,
+                            energy_rtol=1e-13)
+    assert loose.converged
+    assert all(r.step_length == 1.0 for r in loose.history[-2:])
+    assert loose.iterations <= strict.iterations
