@@ -510,7 +510,7 @@ def discrete_geodesic(S_A, S_B, F, K, *, energy=None, fixed=None, init="cascadic
         motion of :math:`S_A` has :math:`g_\mathrm{rest} = 0`).
     max_iter : int
         Newton steps per level.
-    backend : {"auto", "cholmod", "scipy"}
+    backend : {"auto", "cholmod", "cvxopt", "scipy"}
         See :func:`ddg.solvers.factorize`.
     callback : callable, optional
         ``callback(K_level, record)`` with every :class:`ddg.solvers.NewtonRecord`; returning
