@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["call_on_copies"]
+__all__ = ["call_for_energy", "call_on_copies"]
 
 
 def call_on_copies(fn, *args):
@@ -19,3 +19,19 @@ def call_on_copies(fn, *args):
         if isinstance(a, np.ndarray) and not np.array_equal(a, c):
             raise AssertionError("your function modified one of its inputs; work on copies.")
     return out
+
+
+def call_for_energy(fn, *args, what: str) -> float:
+    """``fn(*copies)`` as one finite float (an energy), with an AssertionError naming
+    ``what`` if the reader returned something else or a non-finite number."""
+    from ._derivation import _number
+
+    out = call_on_copies(fn, *args)
+    try:
+        value = _number(out)
+    except (TypeError, ValueError):
+        raise AssertionError(f"{what}: return one number (the energy), got "
+                             f"{type(out).__name__} {np.shape(out)}.") from None
+    if not np.isfinite(value):
+        raise AssertionError(f"{what}: your energy is {value}.")
+    return value

@@ -60,8 +60,8 @@ from ..shapes import grid
 from ..shell_space import _PathProblem, discrete_geodesic, path_energy
 from ..shells import shell_energy
 from . import exercise
-from ._calls import call_on_copies
-from ._derivation import _number, formula, recognise, wrong_step
+from ._calls import call_for_energy, call_on_copies
+from ._derivation import formula, recognise, wrong_step
 
 __all__: list[str] = []
 
@@ -162,20 +162,9 @@ def _path_wrongs(P, F, W):
     ]
 
 
-def _path_value(fn, P, F, W, what):
-    out = call_on_copies(fn, P, F, W)
-    try:
-        value = _number(out)
-    except (TypeError, ValueError):
-        raise AssertionError(f"{what}: return one number (the energy), got "
-                             f"{type(out).__name__} {np.shape(out)}.") from None
-    if not np.isfinite(value):
-        raise AssertionError(f"{what}: your energy is {value}.")
-    return value
-
-
 def _path_compare(fn, paths, F, W, want, what):
-    got = np.array([_path_value(fn, P, F, W, f"{what}, K = {len(P) - 1}") for P in paths])
+    got = np.array([call_for_energy(fn, P, F, W, what=f"{what}, K = {len(P) - 1}")
+                    for P in paths])
     per_path = [_path_wrongs(P, F, W) for P in paths]
     wrongs = [(lambda j=j: np.array([w[j][0]() for w in per_path]), per_path[0][j][1])
               for j in range(len(per_path[0]))]

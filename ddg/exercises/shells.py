@@ -52,7 +52,7 @@ from ..mesh import Topology
 from ..shapes import grid
 from ..shells import bending_energy, dihedral_angle_derivatives, membrane_density
 from . import _is_sympy, exercise
-from ._calls import call_on_copies
+from ._calls import call_for_energy, call_on_copies
 from ._derivation import _number, formula, recognise, wrong_step
 from ._samples import height_field, noisy_sphere
 
@@ -121,21 +121,9 @@ def _hinge_wrongs(X, Y, topo):
     ]
 
 
-def _energy(fn, X, Y, F, what):
-    out = call_on_copies(fn, X, Y, F)
-    try:
-        value = _number(out)
-    except (TypeError, ValueError):
-        raise AssertionError(f"{what}: return one number (the energy), got "
-                             f"{type(out).__name__} {np.shape(out)}.") from None
-    if not np.isfinite(value):
-        raise AssertionError(f"{what}: your energy is {value}.")
-    return value
-
-
 def _hinge_compare(fn, X, Y, F, what):
     topo = Topology(F, len(X))
-    got = _energy(fn, X, Y, F, what)
+    got = call_for_energy(fn, X, Y, F, what=what)
     want = bending_energy(X, Y, topo)
     if abs(got - want) <= 1e-8 * abs(want) + 1e-12:
         return
@@ -196,16 +184,16 @@ def _(fn):
     rng = np.random.default_rng(70)
     V, W, F = _dented_sphere()
     Q, t = _rotation(rng), rng.normal(size=3)
-    same = _energy(fn, V, V, F, "W[S, S]")
+    same = call_for_energy(fn, V, V, F, what="W[S, S]")
     if abs(same) > 1e-10:
         raise AssertionError(f"W[S, S] = {same:.6g} for the undeformed shell; it must be 0: "
                              f"the energy measures the change θ_e − θ̃_e of the angles.")
-    moved = _energy(fn, V, V @ Q.T + t, F, "W[S, QS + t]")
+    moved = call_for_energy(fn, V, V @ Q.T + t, F, what="W[S, QS + t]")
     if abs(moved) > 1e-10:
         raise AssertionError(f"W[S, QS + t] = {moved:.6g} for a rigidly moved copy of S; it "
                              f"must be 0.")
-    a = _energy(fn, V, W, F, "W[S, S̃]")
-    b = _energy(fn, V, W @ Q.T + t, F, "W[S, QS̃ + t]")
+    a = call_for_energy(fn, V, W, F, what="W[S, S̃]")
+    b = call_for_energy(fn, V, W @ Q.T + t, F, what="W[S, QS̃ + t]")
     if abs(a - b) > 1e-8 * max(abs(a), 1e-12):
         raise AssertionError(f"moving the deformed shell rigidly changed your energy from "
                              f"{a:.10g} to {b:.10g}.")
