@@ -11,6 +11,7 @@ from __future__ import annotations
 import importlib.util
 import json
 import re
+import shutil
 from pathlib import Path
 
 import pytest
@@ -86,6 +87,16 @@ def test_malformed_markup_is_refused(cells, message):
 def edition(tmp_path_factory):
     out = tmp_path_factory.mktemp("student")
     summary = se.write_edition(out / "edition", REPO)
+    # the copy of the package is the package: same modules, same bytes ...
+    copy, repo = out / "edition" / "ddg", REPO / "ddg"
+    files = lambda root: sorted(p.relative_to(root) for p in root.rglob("*.py"))  # noqa: E731
+    assert files(copy) == files(repo)
+    assert all((copy / f).read_bytes() == (repo / f).read_bytes() for f in files(repo))
+    # ... so the notebooks may run on the package itself through a link: Numba's cache of
+    # the compiled kernels is kept by source path, and a copy would compile them all again
+    # (about a minute per chapter that uses them)
+    shutil.rmtree(copy)
+    copy.symlink_to(repo, target_is_directory=True)
     return out / "edition", dict(summary)
 
 
