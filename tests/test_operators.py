@@ -239,7 +239,10 @@ def test_crouzeix_raviart():
     assert L.shape == (t.n_edges, t.n_edges)
     assert np.abs(L @ np.ones(t.n_edges)).max() < 1e-13 and abs(L - L.T).max() < 1e-14  # 8.9e-16, 0 measured
     assert M.sum() == pytest.approx(ddg.surface_area(V, F), rel=1e-14, abs=0)  # 0 measured
-    w = spla.eigsh(-L.tocsc(), k=4, M=M.tocsc(), sigma=-1e-2, which="LM")[0]
+    # the 4 smallest (0 and the l = 1 cluster) of 9, from a fixed start: a k that ends at the
+    # edge of a cluster can let shift-invert Lanczos miss one member for a random start
+    w = np.sort(spla.eigsh(-L.tocsc(), k=9, M=M.tocsc(), sigma=-1e-2, which="LM",
+                           v0=np.random.default_rng(0).standard_normal(L.shape[0]))[0])[:4]
     assert np.sort(w)[0] == pytest.approx(0, abs=2e-13)  # 1.0e-15 measured
     # the l = 1 eigenvalue of the sphere, 2; O(h^2) on icosphere(2): 2.3e-2 relative measured
     assert np.allclose(np.sort(w)[1:], 2, rtol=5e-2, atol=0)
@@ -344,7 +347,8 @@ def test_sphere_eigenvalues_converge_at_second_order():
     for s in (2, 3, 4):
         V, F = ddg.icosphere(s)
         L, M = ddg.cotan_laplacian(V, F), ddg.mass_matrix(V, F, "mixed")
-        w = np.sort(spla.eigsh(-L.tocsc(), k=16, M=M.tocsc(), sigma=-1e-3, which="LM")[0])
+        w = np.sort(spla.eigsh(-L.tocsc(), k=25, M=M.tocsc(), sigma=-1e-3, which="LM",
+                               v0=np.random.default_rng(0).standard_normal(L.shape[0]))[0])[:16]
         lam.append(w)
     lam = np.array(lam)
     assert np.allclose(lam[:, 0], 0, rtol=0, atol=1e-12)  # 8.9e-15 measured
