@@ -62,6 +62,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
+from .elasticity import _scalar as _finite_scalar
 from .errors import MeshError
 from .geometry import dihedral_angles
 from .mesh import Topology, _listing, as_faces, as_vertices
@@ -93,16 +94,6 @@ _M = np.array([[0.0, 0.0, 1.0], [0.0, -2.0, 0.0], [1.0, 0.0, 0.0]])
 # --------------------------------------------------------------------------------------
 # input
 # --------------------------------------------------------------------------------------
-
-def _finite_scalar(x, name):
-    try:
-        value = float(x)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a finite number, got {x!r}") from None
-    if np.ndim(x) != 0 or not np.isfinite(value):
-        raise ValueError(f"{name} must be a finite number, got {x!r}")
-    return value
-
 
 def _positive_scalar(x, name, allow_zero=False):
     value = _finite_scalar(x, name)

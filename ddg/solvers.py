@@ -730,15 +730,17 @@ def minimize_newton(fun, x0, *, free=None, tol: float = 1e-8, atol: float = 1e-1
         x = xt
         it += 1
         g_before = gnorm
-        if reuse > 0:
+        # a reuse is possible only after a full, unshifted step: only then is the gradient
+        # needed first, to decide; otherwise the Hessian comes with it in one evaluation
+        if (reuse > 0 and shift == "auto" and tau == 0.0 and alpha == 1.0
+                and reused_in_row < reuse):
             f, g, _ = _call(fun, x, 1, n)
             gnorm = float(np.linalg.norm(g[idx]))
-            reuse_next = bool(shift == "auto" and tau == 0.0 and alpha == 1.0
-                              and reused_in_row < reuse and gnorm <= _REUSE_RATE * g_before
-                              and gnorm > target)
+            reuse_next = bool(gnorm <= _REUSE_RATE * g_before and gnorm > target)
             if not reuse_next and gnorm > target and math.isfinite(f):
                 f, g, H = _call(fun, x, 2, n)
         else:
+            reuse_next = False
             f, g, H = _call(fun, x, 2, n)
         gf = g[idx]
         gnorm = float(np.linalg.norm(gf))

@@ -10,6 +10,13 @@ binds them to module-level names so that pytest collects them:
 
 ``REFERENCES`` maps an exercise name to a solution or a list of solutions; ``WRONG`` maps
 it to a list or a ``{label: solution}`` dict of deliberately wrong ones.
+
+``hint_suite(DERIVATIONS, NAMES)`` returns two more:
+
+* every typical wrong answer gets its own hint: ``DERIVATIONS`` maps an exercise name to
+  ``{label: (answer, words)}``, and some failed check of ``answer`` must say ``words``;
+* an untouched stub (``raise NotImplementedError``) of every exercise of ``NAMES`` is
+  reported as not attempted.
 """
 
 from __future__ import annotations
@@ -63,3 +70,25 @@ def exercise_suite(chapter: str, references: dict, wrong: dict, *, min_checks: i
 
     return (test_every_exercise_of_the_chapter_is_tested, test_reference_solution_passes,
             test_wrong_solution_fails, test_every_check_is_failed_by_some_wrong_solution)
+
+
+def hint_suite(derivations: dict, stub_names):
+    hints = [(n, lab) for n, w in derivations.items() for lab in w]
+
+    @pytest.mark.parametrize("name, label", hints)
+    def test_typical_wrong_answer_gets_its_own_hint(name, label):
+        answer, words = derivations[name][label]
+        report = check(name, answer, verbose=False)
+        assert report.status == "failed"
+        messages = [msg for _, ok, msg in report.results if not ok]
+        assert any(words in msg for msg in messages), messages
+
+    @pytest.mark.parametrize("name", sorted(stub_names))
+    def test_untouched_stub_is_not_attempted(name):
+        def stub(*args):
+            raise NotImplementedError  # your code here
+
+        report = check(name, stub, verbose=False)
+        assert report.status == "not attempted" and not report
+
+    return test_typical_wrong_answer_gets_its_own_hint, test_untouched_stub_is_not_attempted

@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
 import sympy as sp
 from scipy.spatial import cKDTree
 
 from ddg.exercises import check
-from exercise_suite import exercise_suite
+from exercise_suite import exercise_suite, hint_suite
 
 CHAPTER = "Convergence of discrete geometry"
 
@@ -217,22 +216,8 @@ WRONG = {
     exercise_suite(CHAPTER, REFERENCES, WRONG)
 
 
-@pytest.mark.parametrize("name, label", [(n, lab) for n, w in DERIVATIONS.items() for lab in w])
-def test_typical_wrong_answer_gets_its_own_hint(name, label):
-    answer, words = DERIVATIONS[name][label]
-    report = check(name, answer, verbose=False)
-    assert report.status == "failed"
-    messages = [msg for _, ok, msg in report.results if not ok]
-    assert any(words in msg for msg in messages), messages
-
-
-@pytest.mark.parametrize("name", sorted(DERIVATIONS))
-def test_untouched_stub_is_not_attempted(name):
-    def stub(*args):
-        raise NotImplementedError  # your code here
-
-    report = check(name, stub, verbose=False)
-    assert report.status == "not attempted" and not report
+(test_typical_wrong_answer_gets_its_own_hint,
+ test_untouched_stub_is_not_attempted) = hint_suite(DERIVATIONS, DERIVATIONS)
 
 
 def test_expression_with_a_foreign_symbol_is_rejected_by_name():

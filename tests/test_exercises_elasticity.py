@@ -4,11 +4,10 @@ reference solutions pass, wrong ones fail."""
 from __future__ import annotations
 
 import numpy as np
-import pytest
 import sympy as sp
 
 from ddg.exercises import check
-from exercise_suite import exercise_suite
+from exercise_suite import exercise_suite, hint_suite
 
 CHAPTER_ELASTICITY = "Elasticity and plate models"
 CHAPTER_GAMMA = "Γ-convergence and thin limits"
@@ -242,27 +241,14 @@ WRONG_GAMMA = {
     exercise_suite(CHAPTER_GAMMA, REFERENCES_GAMMA, WRONG_GAMMA)
 
 
-@pytest.mark.parametrize("name, label", [(n, lab) for n, w in DERIVATIONS.items() for lab in w])
-def test_typical_wrong_answer_gets_its_own_hint(name, label):
-    answer, words = DERIVATIONS[name][label]
-    report = check(name, answer, verbose=False)
-    assert report.status == "failed"
-    messages = [msg for _, ok, msg in report.results if not ok]
-    assert any(words in msg for msg in messages), messages
-
-
 def test_bending_density_names_the_unrelaxed_column():
     report = check("bending-limit-density", bending_unrelaxed, verbose=False)
     assert any("relaxation over the normal column" in msg for _, ok, msg in report.results if not ok)
 
 
-@pytest.mark.parametrize("name", sorted({**REFERENCES_ELASTICITY, **REFERENCES_GAMMA}))
-def test_untouched_stub_is_not_attempted(name):
-    def stub(*args):
-        raise NotImplementedError  # your code here
-
-    report = check(name, stub, verbose=False)
-    assert report.status == "not attempted" and not report
+(test_typical_wrong_answer_gets_its_own_hint,
+ test_untouched_stub_is_not_attempted) = hint_suite(DERIVATIONS,
+                                                    {**REFERENCES_ELASTICITY, **REFERENCES_GAMMA})
 
 
 def test_lame_answer_must_be_a_pair():

@@ -7,7 +7,7 @@ import numpy as np
 import sympy as sp
 
 from ddg.exercises import check
-from exercise_suite import exercise_suite
+from exercise_suite import exercise_suite, hint_suite
 
 CHAPTER = "Geodesic calculus"
 
@@ -234,13 +234,7 @@ def test_schild_slips_are_named():
     assert "the sign" in _messages("sphere-schild-step", W["sign"])
 
 
-def test_untouched_stubs_are_not_attempted():
-    def stub(*args):
-        raise NotImplementedError  # your code here
-
-    for name in REFERENCES:
-        report = check(name, stub, verbose=False)
-        assert report.status == "not attempted" and not report
+_, test_untouched_stub_is_not_attempted = hint_suite({}, REFERENCES)
 
 
 def test_plain_recursion_drifts_off_the_sphere():

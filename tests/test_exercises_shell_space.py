@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
 import sympy as sp
 
 import ddg
 from ddg.exercises import check
 from ddg.exercises import shell_space as ess
-from exercise_suite import exercise_suite
+from exercise_suite import exercise_suite, hint_suite
 
 CHAPTER = "The space of shells"
 
@@ -252,22 +251,8 @@ DERIVATIONS = {"path-energy": PATH_WORDS, "geodesic-gradient": GRAD_WORDS,
                "gauge-dimension": DIM_WORDS, "exp-step": EXP_WORDS}
 
 
-@pytest.mark.parametrize("name, label", [(n, lab) for n, w in DERIVATIONS.items() for lab in w])
-def test_typical_wrong_answer_gets_its_own_hint(name, label):
-    answer, words = DERIVATIONS[name][label]
-    report = check(name, answer, verbose=False)
-    assert report.status == "failed"
-    messages = [msg for _, ok, msg in report.results if not ok]
-    assert any(words in msg for msg in messages), messages
-
-
-@pytest.mark.parametrize("name", sorted(REFERENCES))
-def test_untouched_stub_is_not_attempted(name):
-    def stub(*args):
-        raise NotImplementedError  # your code here
-
-    report = check(name, stub, verbose=False)
-    assert report.status == "not attempted" and not report
+(test_typical_wrong_answer_gets_its_own_hint,
+ test_untouched_stub_is_not_attempted) = hint_suite(DERIVATIONS, REFERENCES)
 
 
 def test_energy_must_be_one_number():
